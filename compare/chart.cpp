@@ -117,7 +117,7 @@ int chart_command(const std::string& program, const common::Scene& base,
       return s.is_null() ? NAN : (s.value("outcome", "") == "steady" ? 1.0 : 0.0);
     };
     auto wall = [](const nlohmann::json& s) {
-      return s.is_null() ? NAN : s.value("wall_seconds", NAN);
+      return s.is_null() ? NAN : s.value("wall_seconds", kNaN);
     };
     const double row[] = {ca,
                           metric(a, "length"),
@@ -165,16 +165,14 @@ int chart_command(const std::string& program, const common::Scene& base,
         << 3 + 2 * p << " with linespoints lw 2 pt 6 lc rgb '#c0392b' title '3D'\n";
     g << "unset multiplot\nunset output\n";
   }
-  common::write_text_atomic(out / "chart.gp", g.str());
-  const std::string cmd = "cd '" + out.string() + "' && gnuplot chart.gp > chart.log 2>&1";
-  const bool plotted = std::system(cmd.c_str()) == 0;
+  const bool plotted = run_gnuplot(out, "chart.gp", g.str());
   std::printf("%8s %10s %10s %10s %10s %10s %10s %8s\n", "Ca", "L_axisym", "L_3d", "v_axisym",
               "v_3d", "s_axisym", "s_3d", "ratio");
   for (std::size_t i = 0; i < clean[0].size(); ++i)
     std::printf("%8.4g %10.4f %10.4f %10.4f %10.4f %10.2f %10.1f %8.0f\n", clean[0][i], clean[1][i],
                 clean[2][i], clean[5][i], clean[6][i], clean[11][i], clean[12][i], clean[13][i]);
   std::printf("%s\nwrote %s\n",
-              plotted ? "figure: chart.{png,pdf}" : "gnuplot failed: see chart.log",
+              plotted ? "figure: chart.{png,pdf}" : "gnuplot failed: see chart.gp.log",
               (out / "chart.csv").string().c_str());
   return failures == 0 ? 0 : 1;
 }

@@ -3,12 +3,17 @@
 // style (fig5a: yz profiles, fig5b: z = 0 cross-profiles, fig6: tensions along theta).
 
 #include <filesystem>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <string>
 
 #include "common/run_result.hpp"
 
 namespace capsule::compare {
+
+/// A NaN of type double for nlohmann::json::value(key, default): the default's type is the
+/// result's, and NAN is a float (a Ca of 0.1125 read back that way is 0.11250000447).
+inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 /// Axisymmetric-vs-3D agreement on one scene (comparison.json).
 struct Agreement {
@@ -25,6 +30,11 @@ double radius_at_z0(const common::Profile& p);
 
 /// The JSON of a file (summary.json, comparison.json); null when missing or unreadable.
 nlohmann::json read_json(const std::filesystem::path& p);
+
+/// Writes the gnuplot script `name` into dir and runs it there (output in <name>.log);
+/// false when gnuplot failed or is missing.
+bool run_gnuplot(const std::filesystem::path& dir, const std::string& name,
+                 const std::string& script);
 
 /// Writes figures.gp into dir and runs gnuplot there: fig5a, fig5b (when a 3D run has a
 /// cross-section) and fig6, PNG and PDF. dir is a comparison folder (comparison.json,
