@@ -50,7 +50,7 @@ std::optional<Outcome> OutcomeDetector::check() const {
   if (samples_.empty()) return std::nullopt;
   const Sample& last = samples_.back();
   if (!is_finite(last) || std::abs(last.volume - 1.0) > c_.volume_tol) return Outcome::Diverged;
-  if (last.length > c_.max_length) return Outcome::ContinuousElongation;
+  if (last.length > c_.max_length || last.area > c_.max_area) return Outcome::ContinuousElongation;
 
   // Steady: the area range over the last steady_window, once the history covers it.
   const double t0 = last.t - c_.steady_window;

@@ -23,11 +23,13 @@ struct OutcomeCriteria {
   /// the later rate is at least elongation_persistence times the earlier one (an
   /// exponential approach to a steady length with a time constant below
   /// elongation_window / ln(1 / persistence), 13 time units here, decays faster than
-  /// that); or the length exceeds max_length.
+  /// that); or the length exceeds max_length, or the area (relative) exceeds max_area:
+  /// either bounds the deformation of every steady shape of a search (camax).
   double elongation_window = 3.0;
   double elongation_rate = 0.01;
   double elongation_persistence = 0.8;
   double max_length = 1e9;
+  double max_area = 1e9;
   /// diverged: relative volume drift beyond this.
   double volume_tol = 2e-2;
 };

@@ -1,7 +1,12 @@
 // capsule camax: the largest capillary number with a steady shape, bracketed by bisection
 // on the outcome of full runs (steady below Ca_max, continuous elongation above it), with
 // either model (3D: one thread per probe, two probes at a time).
+//
+// Every probe is kept as a run folder (out/probes/ca_<Ca>/), and the search starts from
+// the outcomes already there: an interrupted search resumes, and a search can be seeded
+// with runs made by hand.
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <future>
@@ -11,74 +16,150 @@
 #include "axisym/steady.hpp"
 #include "common/io.hpp"
 #include "compare/commands.hpp"
+#include "compare/figures.hpp"
 #include "threed/run.hpp"
 
 namespace capsule::compare {
 
-int camax_command(const common::Scene& given, double tol, const std::filesystem::path& out,
-                  bool continuation) {
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Probe {
+  double ca = 0;
+  bool steady = false;
+  nlohmann::json record;
+};
+
+fs::path probe_dir(const fs::path& out, double ca) {
+  char name[32];
+  std::snprintf(name, sizeof name, "ca_%.6g", ca);
+  return out / "probes" / name;
+}
+
+// A probe folder belongs to this search only if it ran the same case.
+bool same_case(const nlohmann::json& s, const common::Scene& base, bool threed) {
+  return s.value("model", "") == (threed ? "3d" : "axisym") && s.value("pore", "") == base.pore &&
+         s.value("scene", "") == base.scene && s.value("law", "") == base.law &&
+         s.value("mesh_level", -1) == base.mesh &&
+         std::abs(s.value("size_ratio", kNaN) - base.size_ratio) < 1e-12;
+}
+
+Probe to_probe(const nlohmann::json& s, bool cached) {
+  Probe p;
+  p.ca = s.value("ca", kNaN);
+  const std::string outcome = s.value("outcome", "");
+  p.steady = outcome == "steady";
+  const auto& m = s.contains("metrics") ? s["metrics"] : nlohmann::json::object();
+  p.record = {{"ca", p.ca},
+              {"outcome", outcome},
+              {"time", s.value("time", nlohmann::json())},
+              {"length", m.value("length", nlohmann::json())},
+              {"wall_seconds", s.value("wall_seconds", nlohmann::json())},
+              {"cached", cached}};
+  return p;
+}
+
+}  // namespace
+
+nlohmann::json camax_search(const common::Scene& given, const CamaxOptions& o,
+                            const fs::path& out) {
   common::Scene base = given;
   resolve_model(base);
-  nlohmann::json runs = nlohmann::json::array();
+  const bool threed = base.model == "3d";
+  std::vector<Probe> probes;
+  // Outcomes already in the folder (an interrupted search, or runs made by hand).
+  std::error_code ec;
+  if (fs::is_directory(out / "probes", ec))
+    for (const auto& e : fs::directory_iterator(out / "probes")) {
+      const nlohmann::json s = read_json(e.path() / "summary.json");
+      if (!s.is_null() && same_case(s, base, threed)) probes.push_back(to_probe(s, true));
+    }
   // One probe: a full run at this Ca. Steady bounds Ca_max from below; continuous
   // elongation, a run that diverged (volume lost while stretching) or one still changing
   // at t_end bound it from above.
-  const bool threed = base.model == "3d";
-  auto probe = [&base, threed](double ca) {
+  auto probe = [&base, &out, threed](double ca) {
     common::Scene s = base;
     s.ca = ca;
     s.quiet = true;
-    if (!threed) return axisym::run(s);
-    s.threads = 1;  // two probes run at once, one per core
-    // A 3D capsule longer than 6 ell (1.7 x the steady length at Ca_max, 3.6 ell at
-    // a/R = 1.1) counts as elongating: following it further costs minutes per probe.
-    threed::RunControl c;
-    c.criteria.max_length = 6.0;
-    return threed::run(s, c);
+    common::RunResult r;
+    if (!threed) {
+      r = axisym::run(s);
+    } else {
+      s.threads = 1;  // two probes run at once, one per core
+      // A 3D capsule longer than 6 ell (1.7 x the steady length at Ca_max, 3.6 ell at
+      // a/R = 1.1) or with 1.8 x its initial area (steady shapes of any probe so far: at
+      // most 1.49 x) counts as elongating: following it further costs minutes per probe,
+      // and a coarse mesh swollen against the wall stalls in the thin-film quadrature
+      // (level 1, a/R = 0.8, Ca = 0.275: area 2.1 x at t = 23, then minutes per step).
+      threed::RunControl c;
+      c.criteria.max_length = 6.0;
+      c.criteria.max_area = 1.8;
+      r = threed::run(s, c);
+    }
+    common::write_run(r, probe_dir(out, ca));
+    return to_probe(nlohmann::json::parse(common::summary_json(r)), false);
   };
-  auto record = [&](double ca, const common::RunResult& r) {
-    runs.push_back({{"ca", ca},
-                    {"outcome", std::string(common::outcome_name(r.outcome))},
-                    {"time", r.time},
-                    {"length", std::isfinite(r.metrics.length) ? nlohmann::json(r.metrics.length)
-                                                               : nlohmann::json()},
-                    {"wall_seconds", r.wall_seconds}});
-    if (!base.quiet)
-      std::fprintf(stderr, "camax: Ca = %.5f -> %s at t = %.1f (%.1f s)\n", ca,
-                   std::string(common::outcome_name(r.outcome)).c_str(), r.time, r.wall_seconds);
-    return r.outcome == common::Outcome::Steady;
+  // Ca_max is bracketed by the largest steady probe and the smallest unsteady one above
+  // it. An unsteady probe below a steady one is inconsistent with a single threshold: near
+  // the fold the approach to steady slows down without bound, so a run can hit t_end
+  // there (a/R = 0.8, axisym: Ca = 0.15833 at t_end, 0.16042 steady at t = 29.5). Such
+  // probes are kept in camax.json, marked, and do not bound the bracket.
+  auto bounds = [&probes] {
+    double lo = 0.0, hi = 0.0;
+    for (const Probe& p : probes)
+      if (p.steady) lo = std::max(lo, p.ca);
+    for (const Probe& p : probes)
+      if (!p.steady && p.ca > lo) hi = hi == 0.0 ? p.ca : std::min(hi, p.ca);
+    return std::pair{lo, hi};
   };
-  // Two probes at a time, one per core: trisection shrinks the bracket by 3 per round.
   auto probe_pair = [&](double c1, double c2) {
     auto f2 = std::async(std::launch::async, probe, c2);
-    const common::RunResult r1 = probe(c1);
-    const common::RunResult r2 = f2.get();
-    return std::pair{record(c1, r1), record(c2, r2)};
+    Probe p1 = probe(c1);
+    Probe p2 = f2.get();
+    for (const Probe* p : {&p1, &p2})
+      if (!base.quiet)
+        std::fprintf(
+            stderr, "camax: Ca = %.5f -> %s at t = %.1f (%.1f s)\n", p->ca,
+            p->record["outcome"].get<std::string>().c_str(),
+            p->record["time"].is_number() ? p->record["time"].get<double>() : NAN,
+            p->record["wall_seconds"].is_number() ? p->record["wall_seconds"].get<double>() : NAN);
+    probes.push_back(std::move(p1));
+    probes.push_back(std::move(p2));
   };
-  // Bracket from the given Ca by factors of 1.5 (two factors per round), then trisect.
-  double lo = 0.0, hi = 0.0, c = base.ca;
-  while (lo == 0.0 || hi == 0.0) {
-    const double c1 = c, c2 = lo == 0.0 && hi > 0.0 ? c / 1.5 : c * 1.5;
-    const auto [s1, s2] = probe_pair(c1, c2);
-    for (const auto& [ca, steady] : {std::pair{c1, s1}, std::pair{c2, s2}}) {
-      if (steady)
-        lo = std::max(lo, ca);
-      else
-        hi = hi == 0.0 ? ca : std::min(hi, ca);
+  const double g = o.growth;
+  // Bracket: from the known outcomes if any, else from the given pair or (Ca, g Ca); a
+  // side that is missing grows by g^2 per round (two probes per round).
+  for (int round = 0; round < 12; ++round) {
+    const auto [lo, hi] = bounds();
+    if (lo > 0.0 && hi > 0.0) break;
+    double c1, c2;
+    if (lo == 0.0 && hi == 0.0) {
+      c1 = o.first_pair ? o.first_pair->first : base.ca;
+      c2 = o.first_pair ? o.first_pair->second : base.ca * g;
+    } else if (hi == 0.0) {
+      c1 = lo * g, c2 = lo * g * g;
+    } else {
+      c1 = hi / g, c2 = hi / (g * g);
     }
-    if (lo > 0.0 && hi > 0.0 && lo > hi) lo = 0.0;  // inconsistent outcomes: keep searching
-    c = hi == 0.0 ? c2 * 1.5 : (lo == 0.0 ? std::min(c1, c2) / 1.5 : c);
-    if (c > 10.0 || c < 1e-4) break;
+    if (c1 > 10.0 || c2 < 1e-4) break;
+    probe_pair(c1, c2);
   }
-  while (lo > 0.0 && hi > 0.0 && (hi - lo) > tol * lo) {
-    const double c1 = lo + (hi - lo) / 3.0, c2 = lo + 2.0 * (hi - lo) / 3.0;
-    const auto [s1, s2] = probe_pair(c1, c2);
-    if (s2)
-      lo = c2;
-    else if (s1)
-      lo = c1, hi = c2;
-    else
-      hi = c1;
+  // Trisection: two probes per round shrink the bracket by 3.
+  for (;;) {
+    const auto [lo, hi] = bounds();
+    if (lo == 0.0 || hi == 0.0 || (hi - lo) <= o.tol * lo) break;
+    probe_pair(lo + (hi - lo) / 3.0, lo + 2.0 * (hi - lo) / 3.0);
+  }
+  const auto [lo, hi] = bounds();
+  std::sort(probes.begin(), probes.end(),
+            [](const Probe& a, const Probe& b) { return a.ca < b.ca; });
+  nlohmann::json runs = nlohmann::json::array();
+  double seconds = 0.0;
+  for (Probe& p : probes) {
+    if (!p.steady && p.ca < lo) p.record["inconsistent"] = true;
+    runs.push_back(p.record);
+    if (p.record["wall_seconds"].is_number()) seconds += p.record["wall_seconds"].get<double>();
   }
   nlohmann::json j{{"model", threed ? "3d" : "axisym"},
                    {"pore", base.pore},
@@ -86,17 +167,18 @@ int camax_command(const common::Scene& given, double tol, const std::filesystem:
                    {"size_ratio", base.size_ratio},
                    {"law", base.law},
                    {"mesh_level", base.mesh},
-                   {"tol", tol},
+                   {"tol", o.tol},
                    {"ca_steady", lo > 0 ? nlohmann::json(lo) : nlohmann::json()},
                    {"ca_unsteady", hi > 0 ? nlohmann::json(hi) : nlohmann::json()},
+                   {"probe_seconds", seconds},
                    {"runs", runs}};
-  if (continuation && !threed && lo > 0.0) {
+  if (o.continuation && !threed && lo > 0.0) {
     // The second method: the fold of the steady branch, from below the bracket.
-    axisym::BranchOptions o;
-    o.ca_start = 0.85 * lo;
-    if (!base.quiet) std::fprintf(stderr, "camax: steady branch from Ca = %.5f ...\n", o.ca_start);
+    axisym::BranchOptions bo;
+    bo.ca_start = 0.85 * lo;
+    if (!base.quiet) std::fprintf(stderr, "camax: steady branch from Ca = %.5f ...\n", bo.ca_start);
     try {
-      const axisym::Branch b = axisym::steady_branch(base, o);
+      const axisym::Branch b = axisym::steady_branch(base, bo);
       nlohmann::json pts = nlohmann::json::array();
       for (const auto& p : b.points)
         pts.push_back({{"ca", p.ca},
@@ -109,16 +191,29 @@ int camax_command(const common::Scene& given, double tol, const std::filesystem:
                            {"fold_in_bracket", b.fold_found && b.ca_fold >= lo && b.ca_fold <= hi},
                            {"wall_seconds", b.wall_seconds},
                            {"points", pts}};
-      std::printf("continuation: fold at Ca = %.5f (%s the bracket), %.1f s\n", b.ca_fold,
-                  b.ca_fold >= lo && b.ca_fold <= hi ? "inside" : "outside", b.wall_seconds);
     } catch (const std::exception& e) {
       j["continuation"] = {{"fold_found", false}, {"error", e.what()}};
     }
   }
-  std::filesystem::create_directories(out);
+  fs::create_directories(out);
   common::write_text_atomic(out / "camax.json", j.dump(2) + "\n");
-  std::printf("Ca_max in [%.5f, %.5f] (%zu runs)\nwrote %s\n", lo, hi, runs.size(),
-              (out / "camax.json").string().c_str());
+  return j;
+}
+
+int camax_command(const common::Scene& base, const CamaxOptions& o, const fs::path& out) {
+  const nlohmann::json j = camax_search(base, o, out);
+  if (j.contains("continuation")) {
+    const auto& c = j["continuation"];
+    if (c.value("fold_found", false))
+      std::printf(
+          "continuation: fold at Ca = %.5f (%s the bracket), %.1f s\n", c["ca_fold"].get<double>(),
+          c.value("fold_in_bracket", false) ? "inside" : "outside", c.value("wall_seconds", kNaN));
+    else
+      std::printf("continuation: no fold found (%s)\n", c.value("error", "branch ended").c_str());
+  }
+  auto bound = [&j](const char* k) { return j[k].is_number() ? j[k].get<double>() : NAN; };
+  std::printf("Ca_max in [%.5f, %.5f] (%zu runs)\nwrote %s\n", bound("ca_steady"),
+              bound("ca_unsteady"), j["runs"].size(), (out / "camax.json").string().c_str());
   return 0;
 }
 

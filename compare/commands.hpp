@@ -2,6 +2,8 @@
 // Subcommands of the capsule program other than `run`, each in its own file.
 
 #include <filesystem>
+#include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -13,10 +15,32 @@ namespace capsule::compare {
 /// scene is axisymmetric) and returns why; empty when the model was given.
 std::string resolve_model(common::Scene& s);
 
-/// Brackets Ca_max by bisection on the outcome; with `continuation` (axisymmetric model)
-/// also finds the fold of the steady branch (axisym/steady.hpp). Writes camax.json.
-int camax_command(const common::Scene& base, double tol, const std::filesystem::path& out,
-                  bool continuation = false);
+struct CamaxOptions {
+  double tol = 0.02;    // relative width of the final bracket
+  double growth = 1.5;  // bracketing factor per probe while one side is missing
+  std::optional<std::pair<double, double>> first_pair;  // else (Ca, growth Ca)
+  bool continuation = false;  // axisym: also the fold of the steady branch
+};
+
+/// Brackets Ca_max by bisection on the outcome of runs kept in out/probes/ (and starts
+/// from the outcomes already there); with `continuation` (axisymmetric model) also finds
+/// the fold of the steady branch (axisym/steady.hpp). Writes and returns camax.json.
+nlohmann::json camax_search(const common::Scene& base, const CamaxOptions& o,
+                            const std::filesystem::path& out);
+int camax_command(const common::Scene& base, const CamaxOptions& o,
+                  const std::filesystem::path& out);
+
+/// Ca_max of both models over a list of size ratios (axisym at level 3, 3D at each of
+/// `levels`), each search in out/a<ratio>/<model>/; the table (camax.csv, camax.{png,pdf})
+/// gathers every search found in out, so that tables can be filled in several calls.
+int camax_table_command(const common::Scene& base, const std::vector<double>& ratios,
+                        const std::vector<int>& levels, double tol,
+                        const std::filesystem::path& out);
+
+/// Failure studies (DESIGN section 11, issue 4 item 7): "stability" (largest stable fixed
+/// step against Ca and mesh level, eq. 2.17), "film" (thin-film limit in a/R), "folds"
+/// (wavelength of the 3D hoop-tension oscillation against the mesh level).
+int study_command(const std::string& name, bool quick, const std::filesystem::path& out);
 
 /// Runs both models on the circular-pore scene of `base` (axisym at level 3, 3D at
 /// base.mesh); writes axisym/, threed/, comparison.json and the figures into out.

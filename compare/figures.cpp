@@ -178,6 +178,13 @@ double radius_at_z0(const common::Profile& p) {
   return NAN;
 }
 
+bool run_gnuplot(const fs::path& dir, const std::string& name, const std::string& script) {
+  common::write_text_atomic(dir / name, script);
+  const std::string cmd =
+      "cd '" + dir.string() + "' && gnuplot '" + name + "' > '" + name + ".log' 2>&1";
+  return std::system(cmd.c_str()) == 0;
+}
+
 std::string draw_figures(const fs::path& dir) {
   std::vector<Series> series;
   const nlohmann::json comparison = read_json(dir / "comparison.json");
@@ -205,10 +212,8 @@ std::string draw_figures(const fs::path& dir) {
     r0 = radius_at_z0_csv(dir / series.front().folder / "profile.csv");
   }
   if (cross) write_circles(dir / "fig5b_circles.csv", std::isfinite(r0) ? r0 : 0.0);
-  common::write_text_atomic(dir / "figures.gp", figure_script(series, title.str(), cross, r0));
-  const std::string cmd = "cd '" + dir.string() + "' && gnuplot figures.gp > figures.log 2>&1";
-  if (std::system(cmd.c_str()) != 0)
-    return "gnuplot failed (is gnuplot-nox installed?): see " + (dir / "figures.log").string();
+  if (!run_gnuplot(dir, "figures.gp", figure_script(series, title.str(), cross, r0)))
+    return "gnuplot failed (is gnuplot-nox installed?): see " + (dir / "figures.gp.log").string();
   std::string list = "figures:";
   for (const char* f : {"fig5a", "fig5b", "fig6"})
     if (fs::exists(dir / (std::string(f) + ".png")))

@@ -191,6 +191,10 @@ int main(int argc, char** argv) {
   std::string tol = "0.02";
   camax->add_option("--tol", tol, "relative width of the final bracket")->capture_default_str();
   bool continuation = false;
+  std::string bracket;
+  camax->add_option("--bracket", bracket,
+                    "first two probes LO,HI (default: --ca and 1.5 x --ca); runs already in "
+                    "OUT/probes count first");
   camax->add_flag("--continuation", continuation,
                   "axisym: also locate Ca_max as the fold of the steady branch (Newton, "
                   "pseudo-arclength; about 1 min at level 3)");
@@ -214,6 +218,24 @@ int main(int argc, char** argv) {
   cmp->add_flag("--chart", chart,
                 "chart both models over a comma-separated --ca list (one process per case)");
   cmp->add_option("--jobs", jobs, "--chart: cases run at once, 1..64")->capture_default_str();
+  bool camax_table = false;
+  std::string ratios = "0.8,0.9,1.0,1.1", levels = "1,2", table_tol = "0.05";
+  cmp->add_flag("--camax", camax_table,
+                "Ca_max of both models over --size-ratios (axisym level 3, 3D at each of "
+                "--levels): camax.csv and camax.{png,pdf}; resumes from OUT");
+  cmp->add_option("--size-ratios", ratios, "--camax: a/R list")->capture_default_str();
+  cmp->add_option("--levels", levels, "--camax: 3D mesh levels 1..5")->capture_default_str();
+  cmp->add_option("--tol", table_tol, "--camax: relative width of the 3D brackets")
+      ->capture_default_str();
+
+  CLI::App* study = app.add_subcommand(
+      "study", "where the methods fail: stability (eq. 2.17), film (thin-film limit), folds");
+  std::string study_name;
+  bool study_quick = false;
+  std::string study_out;
+  study->add_option("NAME", study_name, "stability | film | folds")->required();
+  study->add_flag("--quick", study_quick, "coarse meshes only (minutes, not an hour)");
+  study->add_option("--out", study_out, "output folder (default runs/<timestamp>-study-NAME)");
 
   CLI::App* plot = app.add_subcommand("plot", "redraw the figures of a run or compare folder");
   std::string plot_dir;
@@ -273,7 +295,71 @@ int main(int argc, char** argv) {
         return compare::input_error(
             "camax",
             "--out: " + out.string() + " is not allowed; allowed: a writable folder (" + why + ")");
-      return compare::camax_command(s, *t, out, continuation);
+      compare::CamaxOptions o;
+      o.tol = *t;
+      o.continuation = continuation;
+      if (!bracket.empty()) {
+        const auto comma = bracket.find(',');
+        const auto a = common::parse_double(bracket.substr(0, comma));
+        const auto b = comma == std::string::npos ? std::nullopt
+                                                  : common::parse_double(bracket.substr(comma + 1));
+        if (!a || !b || *a <= 0.0 || *b <= *a || *b > 10.0)
+          return compare::input_error("camax", "--bracket: " + bracket +
+                                                   " is not allowed; allowed: LO,HI with "
+                                                   "0 < LO < HI <= 10");
+        o.first_pair = {{*a, *b}};
+      }
+      return compare::camax_command(s, o, out);
+    }
+    if (cmp->parsed() && camax_table) {
+      Scene s;
+      std::vector<double> rs;
+      std::stringstream list(ratios);
+      for (std::string item; std::getline(list, item, ',');) {
+        RawScene one = cmp_raw;
+        one.size_ratio = item;
+        if (const auto err = to_scene(one, s)) return compare::input_error("compare", *err);
+        rs.push_back(s.size_ratio);
+      }
+      std::vector<int> ls;
+      std::stringstream llist(levels);
+      for (std::string item; std::getline(llist, item, ',');) {
+        const auto l = common::parse_int(item);
+        if (!l || *l < 1 || *l > 5)
+          return compare::input_error(
+              "compare", "--levels: " + levels + " is not allowed; allowed: a list of 1..5");
+        ls.push_back(*l);
+      }
+      const auto t = common::parse_double(table_tol);
+      if (!t || *t <= 0.0 || *t >= 0.5)
+        return compare::input_error(
+            "compare", "--tol: " + table_tol + " is not allowed; allowed: a number in (0, 0.5)");
+      if (rs.empty())
+        return compare::input_error("compare",
+                                    "--size-ratios: empty is not allowed; allowed: a list a,b,c");
+      const std::filesystem::path out =
+          s.out.empty() ? default_out("camax-table", s) : std::filesystem::path(s.out);
+      if (const std::string why = common::check_output_dir(out); !why.empty())
+        return compare::input_error(
+            "compare",
+            "--out: " + out.string() + " is not allowed; allowed: a writable folder (" + why + ")");
+      return compare::camax_table_command(s, rs, ls, *t, out);
+    }
+    if (study->parsed()) {
+      if (study_name != "stability" && study_name != "film" && study_name != "folds")
+        return compare::input_error(
+            "study", "NAME: " + study_name + " is not allowed; allowed: stability, film, folds");
+      std::filesystem::path out = study_out;
+      if (out.empty()) {
+        Scene s;
+        s.model = "both", s.scene = study_name;
+        out = default_out("study", s);
+      }
+      if (const std::string why = common::check_output_dir(out); !why.empty())
+        return compare::input_error(
+            "study",
+            "--out: " + out.string() + " is not allowed; allowed: a writable folder (" + why + ")");
+      return compare::study_command(study_name, study_quick, out);
     }
     if (cmp->parsed() && chart) {
       // Each Ca of the list validated as a scene of its own.

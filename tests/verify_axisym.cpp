@@ -61,7 +61,7 @@ TEST(AxisymReference, NearRigidCapsuleMovesLikeARigidSphere) {
   //   U / U_max = (1 - 2/3 l^2 - 0.20217 l^5) / (1 - 0.75851 l^5),  l = a/R, U_max = 2V.
   // The fit is a reflection expansion truncated at l^5: its own error grows like l^6, so
   // the tolerance is 0.3 % at l = 0.3 and 1.5 % at l = 0.5.
-  for (const auto [lambda, tol] : {std::pair{0.3, 3e-3}, std::pair{0.5, 1.5e-2}}) {
+  for (const auto& [lambda, tol] : {std::pair{0.3, 3e-3}, std::pair{0.5, 1.5e-2}}) {
     common::Scene s = reference_case(3);
     s.size_ratio = lambda;
     s.ca = 0.002;

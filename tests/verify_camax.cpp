@@ -28,6 +28,10 @@ TEST(Camax, ReferenceBracket) {
   EXPECT_LE(hi, 0.07);
   for (const auto& r : j.at("runs")) {  // outcomes are consistent with the bracket
     const double ca = r.at("ca").get<double>();
+    if (r.value("inconsistent", false)) {  // only a slow approach may be below the bracket
+      EXPECT_EQ(r.at("outcome").get<std::string>(), "time_limit") << ca;
+      continue;
+    }
     const bool steady = r.at("outcome").get<std::string>() == "steady";
     EXPECT_EQ(steady, ca <= lo) << ca;
   }
