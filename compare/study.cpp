@@ -1,0 +1,516 @@
+// capsule study: where the methods fail, measured (issue 4, item 7).
+//   stability: the largest stable fixed step of explicit RK4 against Ca and the mesh
+//              level, for both models; eq. (2.17) says V dt / ell < O(dh_C / ell Ca).
+//   film:      the thin-film limit: the largest a/R at which volume and velocity stay
+//              converged under mesh refinement (the near-singular wall integrals).
+//   folds:     the 3D hoop tension in the compression zone oscillates about zero with a
+//              wavelength tied to the mesh (the paper, section 3.1: about twice the grid
+//              spacing, halving when the number of elements is doubled).
+// Each writes <name>.csv, <name>.gp and <name>.{png,pdf} into its folder and keeps every
+// run in a subfolder, so that an interrupted study resumes where it stopped.
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <future>
+#include <nlohmann/json.hpp>
+#include <numbers>
+#include <sstream>
+
+#include "axisym/run.hpp"
+#include "common/io.hpp"
+#include "compare/commands.hpp"
+#include "compare/figures.hpp"
+#include "threed/run.hpp"
+
+namespace capsule::compare {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+common::Scene reference_scene(const std::string& model, int level, double size_ratio, double ca) {
+  common::Scene s;
+  s.model = model, s.pore = "circle", s.scene = "pore";
+  s.mesh = level, s.size_ratio = size_ratio, s.ca = ca;
+  s.threads = 1, s.quiet = true;
+  return s;
+}
+
+common::RunResult run_model(const common::Scene& s) {
+  return s.model == "3d" ? threed::run(s) : axisym::run(s);
+}
+
+/// Nominal node spacing dh_C of the capsule mesh, in ell: along the meridian for the
+/// axisymmetric model (8 2^level elements over pi a), sqrt(area per node) in 3D (P2
+/// nodes of the subdivided icosahedron; level 3 is the paper's 2562 nodes).
+double node_spacing(const common::Scene& s) {
+  const double a = s.size_ratio;
+  if (s.model == "3d") {
+    const double nodes = 10.0 * std::pow(4.0, s.mesh + 1) + 2.0;
+    return std::sqrt(4.0 * std::numbers::pi * a * a / nodes);
+  }
+  return std::numbers::pi * a / (8.0 * std::pow(2.0, s.mesh));
+}
+
+// Blues for the axisymmetric levels, reds for the 3D ones, darker when finer.
+std::string level_colour(const std::string& model, int level) {
+  const char* blues[] = {"#b5d0f2", "#8fb3e6", "#5d8fd6", "#1f4e9c", "#0b2a5e"};
+  const char* reds[] = {"#f0a39a", "#e0675a", "#c0392b", "#8e1f14", "#5a0d06"};
+  const int k = std::clamp(level - 1, 0, 4);
+  return model == "3d" ? reds[k] : blues[k];
+}
+
+std::string fmt(const char* f, double v) {
+  char b[64];
+  std::snprintf(b, sizeof b, f, v);
+  return b;
+}
+
+// ---------------------------------------------------------------- stability (eq. 2.17)
+
+struct StabilityCell {
+  std::string model;
+  int level = 0;
+  double ca = 0;
+  double dh = 0;
+  double dt_stable = 0, dt_unstable = 0;  // the bracket of the largest stable step
+  int probes = 0;
+  double seconds = 0;
+};
+
+// A fixed step is stable if `steps` RK4 steps end neither diverged nor with the volume
+// off by 1 %: an unstable mode amplified by 1.1 per step grows 1e8-fold in 200 steps, so
+// the bracket overestimates the limit by a few per cent at most (RK4's stability region
+// is steep on the negative real axis).
+bool stable_step(const common::Scene& base, double dt, int steps, double& seconds) {
+  common::Scene s = base;
+  s.dt = dt;
+  s.t_end = steps * dt;
+  const common::RunResult r = run_model(s);
+  seconds += r.wall_seconds;
+  return r.outcome != common::Outcome::Diverged && std::isfinite(r.volume) &&
+         std::abs(r.volume - 1.0) < 0.01;
+}
+
+StabilityCell stability_cell(const std::string& model, int level, double ca, double c_guess,
+                             int steps) {
+  StabilityCell c;
+  c.model = model, c.level = level, c.ca = ca;
+  const common::Scene s = reference_scene(model, level, 1.1, ca);
+  c.dh = node_spacing(s);
+  double dt = c_guess * c.dh * ca, lo = 0.0, hi = 0.0;
+  // Bracket by factors of 2, then two bisections in log (the bracket within 1.19).
+  while ((lo == 0.0 || hi == 0.0) && c.probes < 12) {
+    ++c.probes;
+    if (stable_step(s, dt, steps, c.seconds))
+      lo = dt, dt *= 2.0;
+    else
+      hi = dt, dt /= 2.0;
+    if (lo > 0.0 && hi > 0.0) break;
+  }
+  for (int k = 0; k < 2 && lo > 0.0 && hi > 0.0; ++k) {
+    const double mid = std::sqrt(lo * hi);
+    ++c.probes;
+    (stable_step(s, mid, steps, c.seconds) ? lo : hi) = mid;
+  }
+  c.dt_stable = lo, c.dt_unstable = hi;
+  return c;
+}
+
+int stability_study(bool quick, const fs::path& out) {
+  const std::vector<double> cas =
+      quick ? std::vector<double>{0.01, 0.1} : std::vector<double>{0.01, 0.03, 0.1};
+  std::vector<std::pair<std::string, int>> meshes = {{"axisym", 2}, {"axisym", 3}, {"3d", 1}};
+  if (!quick) meshes.insert(meshes.end(), {{"axisym", 4}, {"3d", 2}});
+  const int steps = 200;
+  std::vector<StabilityCell> cells;
+  // Two cells at a time, one core each; the constant of eq. (2.17) measured on the coarse
+  // mesh seeds the finer ones.
+  for (const auto& [model, level] : meshes) {
+    double guess = model == "3d" ? 1.0 : 2.0;
+    for (const StabilityCell& c : cells)
+      if (c.model == model && c.dt_stable > 0.0) guess = c.dt_stable / (c.dh * c.ca);
+    std::vector<std::future<StabilityCell>> jobs;
+    for (double ca : cas) {
+      jobs.push_back(
+          std::async(std::launch::async, stability_cell, model, level, ca, guess, steps));
+      if (jobs.size() == 2) {
+        for (auto& j : jobs) cells.push_back(j.get());
+        jobs.clear();
+      }
+    }
+    for (auto& j : jobs) cells.push_back(j.get());
+    for (auto it = cells.end() - long(cas.size()); it != cells.end(); ++it)
+      std::printf(
+          "%-6s level %d Ca %-5g dh %.4f: dt_max in [%.3g, %.3g], C = dt/(dh Ca) = "
+          "%.3g (%d runs, %.0f s)\n",
+          it->model.c_str(), it->level, it->ca, it->dh, it->dt_stable, it->dt_unstable,
+          it->dt_stable / (it->dh * it->ca), it->probes, it->seconds);
+    std::fflush(stdout);
+  }
+  std::vector<std::vector<double>> cols(8);
+  for (const StabilityCell& c : cells) {
+    const double row[] = {
+        c.model == "3d" ? 3.0 : 2.0, double(c.level), c.ca, c.dh, c.dt_stable, c.dt_unstable,
+        c.dt_stable / (c.dh * c.ca), double(c.probes)};
+    for (int k = 0; k < 8; ++k) cols[k].push_back(row[k]);
+  }
+  common::write_csv(
+      out / "stability.csv",
+      {"dimension", "mesh_level", "ca", "dh", "dt_stable", "dt_unstable", "c_2_17", "runs"}, cols);
+  std::ostringstream g;
+  g << "# written by capsule study stability; redraw with `gnuplot stability.gp`\n";
+  for (const auto& [term, ext] :
+       {std::pair{"pngcairo size 1100,450 enhanced font 'Sans,11'", "png"},
+        std::pair{"pdfcairo size 7.5in,3.2in enhanced font 'Sans,9'", "pdf"}}) {
+    g << "reset\nset datafile separator ','\nset terminal " << term << "\nset output 'stability."
+      << ext << "'\nset multiplot layout 1,2 title 'Largest stable RK4 step, a / R = 1.1 "
+      << "(eq. 2.17: V{/Symbol D}t / R < C {/Symbol D}h_C Ca)'\nset logscale xy\nset grid\n"
+      << "set key top left\nset xrange [0.005:0.2]\nset xlabel 'Ca'\nset ylabel 'V {/Symbol "
+         "D}t_{max} / R'\nplot ";
+    for (std::size_t m = 0; m < meshes.size(); ++m)
+      g << (m ? ", " : "")
+        << "'stability.csv' skip 1 using ($1 == " << (meshes[m].first == "3d" ? 3 : 2)
+        << " && $2 == " << meshes[m].second << " ? $3 : NaN):5 with linespoints lw 2 pt "
+        << (meshes[m].first == "3d" ? 6 : 7) << " lc rgb '"
+        << level_colour(meshes[m].first, meshes[m].second) << "' title '"
+        << (meshes[m].first == "3d" ? "3D" : "axisym") << " level " << meshes[m].second << "'";
+    g << "\nset xlabel '{/Symbol D}h_C / R'\nset ylabel 'V {/Symbol D}t_{max} / (R {/Symbol D}h_C "
+         "Ca)'\nunset logscale y\nset xrange [0.02:0.5]\nset yrange [0:1.5]\nset key top "
+         "right\nplot ";
+    for (std::size_t k = 0; k < cas.size(); ++k)
+      for (const int dim : {2, 3})
+        g << (k || dim == 3 ? ", " : "") << "'stability.csv' skip 1 using ($1 == " << dim
+          << " && abs($3 - " << cas[k] << ") < 1e-9 ? $4 : NaN):7 with points pt "
+          << (dim == 3 ? 6 : 7) << " ps 1.5 lc " << k + 1 << " title '"
+          << (dim == 3 ? "3D" : "axisym") << ", Ca = " << cas[k] << "'";
+    g << "\nunset multiplot\nunset output\n";
+  }
+  const bool plotted = run_gnuplot(out, "stability.gp", g.str());
+  std::printf("wrote %s%s\n", (out / "stability.csv").string().c_str(),
+              plotted ? " and stability.{png,pdf}" : " (gnuplot failed)");
+  return 0;
+}
+
+// ---------------------------------------------------------------- thin-film limit
+
+struct FilmRun {
+  double size_ratio = 0;
+  std::string model;
+  int level = 0;
+  std::string outcome;
+  double velocity = NAN, volume = NAN, film = NAN, seconds = 0;
+};
+
+// The summary of the run in dir, running it first if the folder has none (a study
+// resumes where it stopped).
+nlohmann::json load_or_run(const fs::path& dir, const common::Scene& s) {
+  nlohmann::json j = read_json(dir / "summary.json");
+  if (j.is_null()) {
+    common::write_run(run_model(s), dir);
+    j = read_json(dir / "summary.json");
+  }
+  return j;
+}
+
+/// Columns of a CSV file with a header line (profile.csv, cross_section.csv).
+std::vector<std::vector<double>> read_columns(const fs::path& file, std::size_t n) {
+  std::vector<std::vector<double>> cols(n);
+  std::ifstream in(file);
+  std::string line;
+  std::getline(in, line);
+  while (std::getline(in, line)) {
+    std::stringstream ss(line);
+    std::vector<double> v;
+    for (std::string item; std::getline(ss, item, ',');)
+      v.push_back(std::strtod(item.c_str(), nullptr));
+    if (v.size() < n) continue;
+    for (std::size_t k = 0; k < n; ++k) cols[k].push_back(v[k]);
+  }
+  return cols;
+}
+
+FilmRun film_run(const fs::path& dir, const common::Scene& s) {
+  const nlohmann::json j = load_or_run(dir, s);
+  FilmRun f;
+  f.size_ratio = s.size_ratio, f.model = s.model, f.level = s.mesh;
+  f.outcome = j.value("outcome", "");
+  const auto& m = j["metrics"];
+  auto num = [&m](const char* k) { return m[k].is_number() ? m[k].get<double>() : NAN; };
+  f.velocity = num("velocity"), f.volume = num("volume");
+  f.seconds = j.value("wall_seconds", 0.0);
+  // The narrowest gap between membrane and wall, from the profile (y is the distance
+  // from the axis in the yz plane, in R).
+  const auto prof = read_columns(dir / "profile.csv", 3);
+  f.film = prof[1].empty() ? NAN : 1.0 - *std::max_element(prof[1].begin(), prof[1].end());
+  return f;
+}
+
+int film_study(bool quick, const fs::path& out) {
+  const double ca = 0.02;
+  const std::vector<double> ratios =
+      quick ? std::vector<double>{0.9, 1.1, 1.3}
+            : std::vector<double>{0.9, 1.0, 1.1, 1.2, 1.3, 1.4, 1.5, 1.6};
+  std::vector<std::pair<std::string, int>> meshes = {{"axisym", 2}, {"axisym", 3}, {"axisym", 4}};
+  if (!quick) meshes.insert(meshes.end(), {{"3d", 1}, {"3d", 2}});
+  std::vector<std::future<FilmRun>> jobs;
+  std::vector<FilmRun> runs;
+  for (double r : ratios)
+    for (const auto& [model, level] : meshes) {
+      // 3D beyond a/R = 1.3 would need a finer wall and capsule mesh than levels 1-2
+      // give (the film is thinner than an element): the axisymmetric model answers it.
+      if (model == "3d" && r > 1.3 + 1e-9) continue;
+      common::Scene s = reference_scene(model, level, r, ca);
+      const fs::path dir = out / ("a" + fmt("%.4g", r)) / (model + "_l" + std::to_string(level));
+      jobs.push_back(std::async(std::launch::async, film_run, dir, s));
+      if (jobs.size() == 2) {
+        for (auto& j : jobs) runs.push_back(j.get());
+        jobs.clear();
+      }
+    }
+  for (auto& j : jobs) runs.push_back(j.get());
+  // Converged at a/R: the finest two levels of a model agree on the velocity, and the
+  // finest keeps the volume, within the tolerances of each model's verification tests.
+  struct Verdict {
+    double size_ratio;
+    std::string model;
+    double dv, dvol, film;
+    bool ok;
+  };
+  std::vector<Verdict> verdicts;
+  for (double r : ratios)
+    for (const std::string model : {"axisym", "3d"}) {
+      const FilmRun *fine = nullptr, *coarse = nullptr;
+      for (const FilmRun& f : runs)
+        if (f.model == model && std::abs(f.size_ratio - r) < 1e-9) {
+          if (!fine || f.level > fine->level)
+            coarse = fine, fine = &f;
+          else if (!coarse || f.level > coarse->level)
+            coarse = &f;
+        }
+      if (!fine || !coarse) continue;
+      const double tol_v = model == "3d" ? 0.02 : 0.005, tol_vol = model == "3d" ? 2e-3 : 1e-3;
+      const double dv = std::abs(fine->velocity / coarse->velocity - 1.0);
+      const double dvol = std::abs(fine->volume - 1.0);
+      verdicts.push_back({r, model, dv, dvol, fine->film,
+                          fine->outcome == "steady" && dv < tol_v && dvol < tol_vol});
+    }
+  std::vector<std::vector<double>> cols(9);
+  for (const FilmRun& f : runs) {
+    const double row[] = {f.size_ratio,
+                          f.model == "3d" ? 3.0 : 2.0,
+                          double(f.level),
+                          f.outcome == "steady" ? 1.0 : 0.0,
+                          std::isfinite(f.velocity) ? f.velocity : 0.0,
+                          std::isfinite(f.volume) ? f.volume : 0.0,
+                          std::isfinite(f.film) ? f.film : 0.0,
+                          f.seconds,
+                          ca};
+    for (int k = 0; k < 9; ++k) cols[k].push_back(row[k]);
+  }
+  common::write_csv(out / "film.csv",
+                    {"size_ratio", "dimension", "mesh_level", "steady", "velocity", "volume",
+                     "film", "wall_seconds", "ca"},
+                    cols);
+  nlohmann::json limits;
+  for (const std::string model : {"axisym", "3d"}) {
+    double limit = NAN;
+    for (const Verdict& v : verdicts)
+      if (v.model == model) {
+        std::printf("%-6s a/R %-4g film %.4f: |dv| %.2e, |dV| %.2e -> %s\n", model.c_str(),
+                    v.size_ratio, v.film, v.dv, v.dvol, v.ok ? "converged" : "NOT converged");
+        if (!v.ok) break;
+        limit = v.size_ratio;
+      }
+    limits[model] = std::isfinite(limit) ? nlohmann::json(limit) : nlohmann::json();
+  }
+  common::write_text_atomic(out / "film.json", limits.dump(2) + "\n");
+  std::ostringstream g;
+  g << "# written by capsule study film; redraw with `gnuplot film.gp`\n";
+  for (const auto& [term, ext] :
+       {std::pair{"pngcairo size 1100,450 enhanced font 'Sans,11'", "png"},
+        std::pair{"pdfcairo size 7.5in,3.2in enhanced font 'Sans,9'", "pdf"}}) {
+    g << "reset\nset datafile separator ','\nset terminal " << term << "\nset output 'film." << ext
+      << "'\nset multiplot layout 1,2 title 'Thin-film limit, Ca = " << ca
+      << "'\nset grid\nset key top left\nset xlabel 'a / R'\nset ylabel 'velocity v_O / V'\nplot ";
+    auto series = [&](const std::string& column) {
+      std::ostringstream p;
+      for (std::size_t m = 0; m < meshes.size(); ++m)
+        p << (m ? ", " : "")
+          << "'film.csv' skip 1 using ($2 == " << (meshes[m].first == "3d" ? 3 : 2)
+          << " && $3 == " << meshes[m].second << " ? $1 : NaN):" << column
+          << " with linespoints lw 2 pt 7 lc rgb '"
+          << level_colour(meshes[m].first, meshes[m].second) << "' title '"
+          << (meshes[m].first == "3d" ? "3D" : "axisym") << " level " << meshes[m].second << "'";
+      return p.str();
+    };
+    g << series("5") << "\nset ylabel '|volume - 1|'\nset logscale y\nset format y '10^{%L}'\nplot "
+      << series("(abs($6 - 1))") << "\nunset multiplot\nunset output\n";
+  }
+  const std::string script = g.str();
+  const bool plotted = run_gnuplot(out, "film.gp", script);
+  std::printf(
+      "thin-film limit (largest a/R converged from 0.9 up): axisym %s, 3D %s\nwrote %s%s\n",
+      limits["axisym"].is_null() ? "none" : fmt("%g", limits["axisym"].get<double>()).c_str(),
+      limits["3d"].is_null() ? "none" : fmt("%g", limits["3d"].get<double>()).c_str(),
+      (out / "film.csv").string().c_str(), plotted ? " and film.{png,pdf}" : "");
+  return 0;
+}
+
+// ---------------------------------------------------------------- folds
+
+struct FoldsRow {
+  int level = 0;
+  double dh = 0;
+  int sign_changes = 0;
+  double zone_arclength = 0, wavelength = NAN;  // along the yz profile, in R
+  int mode = 0;                                 // dominant azimuthal mode at z = 0
+  double mode_amplitude = 0, tau2_rms = 0, seconds = 0;
+};
+
+// tau2 along the 3D yz profile, restricted to the axisymmetric compression zone: its sign
+// changes (with a hysteresis of eps, so that round-off about zero does not count) give the
+// wavelength; the z = 0 cross-section gives the dominant azimuthal mode of r(phi).
+FoldsRow fold_metrics(const fs::path& dir, double zone_lo, double zone_hi, double eps) {
+  FoldsRow f;
+  const auto p = read_columns(dir / "profile.csv", 5);
+  int sign = 0;
+  double sum2 = 0.0;
+  int n = 0;
+  for (std::size_t i = 0; i < p[0].size(); ++i) {
+    if (p[0][i] < zone_lo || p[0][i] > zone_hi) continue;
+    if (n > 0 && i > 0)
+      f.zone_arclength += std::hypot(p[1][i] - p[1][i - 1], p[2][i] - p[2][i - 1]);
+    const double t2 = p[4][i];
+    sum2 += t2 * t2, ++n;
+    const int s = t2 > eps ? 1 : (t2 < -eps ? -1 : 0);
+    if (s != 0 && sign != 0 && s != sign) ++f.sign_changes;
+    if (s != 0) sign = s;
+  }
+  f.tau2_rms = n > 0 ? std::sqrt(sum2 / n) : NAN;
+  f.wavelength = f.sign_changes > 0 ? 2.0 * f.zone_arclength / f.sign_changes : NAN;
+  // r(phi) resampled on a uniform grid, then the discrete Fourier amplitudes of modes >= 2.
+  const auto c = read_columns(dir / "cross_section.csv", 2);
+  const int m = 512;
+  if (c[0].size() > 8) {
+    std::vector<std::pair<double, double>> rp;
+    for (std::size_t i = 0; i < c[0].size(); ++i)
+      rp.push_back({std::atan2(c[1][i], c[0][i]), std::hypot(c[0][i], c[1][i])});
+    std::sort(rp.begin(), rp.end());
+    std::vector<double> r(m);
+    for (int k = 0; k < m; ++k) {
+      const double phi = -std::numbers::pi + 2.0 * std::numbers::pi * k / m;
+      auto hi = std::lower_bound(rp.begin(), rp.end(), std::pair{phi, -1.0});
+      const auto& b = hi == rp.end() ? rp.front() : *hi;
+      const auto& a = hi == rp.begin() ? rp.back() : *(hi - 1);
+      double pa = a.first, pb = b.first;
+      if (pb < pa) pb += 2.0 * std::numbers::pi;
+      double x = phi;
+      if (x < pa) x += 2.0 * std::numbers::pi;
+      r[k] = pb > pa ? a.second + (b.second - a.second) * (x - pa) / (pb - pa) : a.second;
+    }
+    for (int mode = 2; mode <= 64; ++mode) {
+      double re = 0.0, im = 0.0;
+      for (int k = 0; k < m; ++k) {
+        const double phi = 2.0 * std::numbers::pi * k / m;
+        re += r[k] * std::cos(mode * phi), im += r[k] * std::sin(mode * phi);
+      }
+      const double amp = 2.0 * std::hypot(re, im) / m;
+      if (amp > f.mode_amplitude) f.mode_amplitude = amp, f.mode = mode;
+    }
+  }
+  return f;
+}
+
+int folds_study(bool quick, const fs::path& out) {
+  // The reference case of the paper's figures 5 and 6 (a/R = 1.1, Ca = 0.05).
+  const double ratio = 1.1, ca = 0.05;
+  const std::vector<int> levels = quick ? std::vector<int>{1, 2} : std::vector<int>{2, 3};
+  const nlohmann::json ax = load_or_run(out / "axisym_l3", reference_scene("axisym", 3, ratio, ca));
+  const auto& zones = ax["metrics"]["compression_theta"];
+  if (zones.empty()) {
+    std::fprintf(stderr, "study folds: the axisymmetric run has no compression zone\n");
+    return 1;
+  }
+  const double lo = zones[0][0].get<double>(), hi = zones[0][1].get<double>();
+  std::vector<FoldsRow> rows;
+  for (int level : levels) {
+    common::Scene s = reference_scene("3d", level, ratio, ca);
+    s.threads = 2;
+    const fs::path dir = out / ("threed_l" + std::to_string(level));
+    std::fprintf(stderr, "study folds: 3D level %d ...\n", level);
+    const nlohmann::json j = load_or_run(dir, s);
+    FoldsRow f = fold_metrics(dir, lo, hi, 0.005);
+    f.level = level, f.dh = node_spacing(s), f.seconds = j.value("wall_seconds", 0.0);
+    std::printf(
+        "3D level %d (dh %.4f R): tau2 over theta/pi [%.3f, %.3f]: %d sign changes "
+        "over %.3f R, wavelength %.4f R = %.2f dh, rms %.3f G_s; z = 0: mode %d, "
+        "amplitude %.4f R (%.0f s)\n",
+        level, f.dh, lo, hi, f.sign_changes, f.zone_arclength, f.wavelength, f.wavelength / f.dh,
+        f.tau2_rms, f.mode, f.mode_amplitude, f.seconds);
+    std::fflush(stdout);
+    rows.push_back(f);
+  }
+  std::vector<std::vector<double>> cols(10);
+  for (const FoldsRow& f : rows) {
+    const double row[] = {double(f.level),
+                          f.dh,
+                          double(f.sign_changes),
+                          f.zone_arclength,
+                          std::isfinite(f.wavelength) ? f.wavelength : 0.0,
+                          std::isfinite(f.wavelength) ? f.wavelength / f.dh : 0.0,
+                          double(f.mode),
+                          f.mode_amplitude,
+                          f.tau2_rms,
+                          f.seconds};
+    for (int k = 0; k < 10; ++k) cols[k].push_back(row[k]);
+  }
+  common::write_csv(
+      out / "folds.csv",
+      {"mesh_level", "dh", "sign_changes", "zone_arclength", "wavelength", "wavelength_over_dh",
+       "cross_mode", "cross_amplitude", "tau2_rms", "wall_seconds"},
+      cols);
+  std::ostringstream g;
+  g << "# written by capsule study folds; redraw with `gnuplot folds.gp`\n";
+  const char* colours[] = {"#c0392b", "#27ae60", "#8e44ad"};
+  for (const auto& [term, ext] :
+       {std::pair{"pngcairo size 1100,450 enhanced font 'Sans,11'", "png"},
+        std::pair{"pdfcairo size 7.5in,3.2in enhanced font 'Sans,9'", "pdf"}}) {
+    g << "reset\nset datafile separator ','\nset terminal " << term << "\nset output 'folds." << ext
+      << "'\nset multiplot layout 1,2 title 'Hoop tension in the compression zone, a / R = "
+      << ratio << ", Ca = " << ca << "'\nset grid\nset key bottom left\n"
+      << "set object 1 rect from " << lo << ", graph 0 to " << hi
+      << ", graph 1 fc rgb '#dddddd' fs solid 0.5 behind\nset xlabel '{/Symbol q} / {/Symbol p}'\n"
+      << "set ylabel '{/Symbol t}_2 / G_s'\nset xrange [0:1]\nplot 'axisym_l3/profile.csv' skip 1 "
+         "using 1:5 with lines lw 3 lc rgb '#1f4e9c' title 'axisymmetric, level 3'";
+    for (std::size_t k = 0; k < levels.size(); ++k)
+      g << ", 'threed_l" << levels[k] << "/profile.csv' skip 1 using 1:5 with lines lw 1.5 lc rgb '"
+        << colours[k % 3] << "' title '3D, level " << levels[k] << "'";
+    g << "\nunset object 1\nset xlabel '{/Symbol f} / {/Symbol p} (z = 0)'\nset ylabel 'r / R'\n"
+         "set xrange [-1:1]\nplot ";
+    for (std::size_t k = 0; k < levels.size(); ++k)
+      g << (k ? ", " : "") << "'threed_l" << levels[k]
+        << "/cross_section.csv' skip 1 using (atan2($2, $1) / pi):(sqrt($1**2 + $2**2)) with "
+           "lines lw 1.5 lc rgb '"
+        << colours[k % 3] << "' title '3D, level " << levels[k] << "'";
+    g << "\nunset multiplot\nunset output\n";
+  }
+  const bool plotted = run_gnuplot(out, "folds.gp", g.str());
+  std::printf("wrote %s%s\n", (out / "folds.csv").string().c_str(),
+              plotted ? " and folds.{png,pdf}" : " (gnuplot failed)");
+  return 0;
+}
+
+}  // namespace
+
+int study_command(const std::string& name, bool quick, const fs::path& out) {
+  fs::create_directories(out);
+  if (name == "stability") return stability_study(quick, out);
+  if (name == "film") return film_study(quick, out);
+  if (name == "folds") return folds_study(quick, out);
+  return input_error("study", "NAME: " + name + " is not allowed; allowed: stability, film, folds");
+}
+
+}  // namespace capsule::compare

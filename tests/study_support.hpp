@@ -1,0 +1,79 @@
+#pragma once
+// Helpers of the failure-study tests: run `capsule study NAME` into a fresh folder and
+// read its CSV table by column name.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "support.hpp"
+
+namespace capsule::testing {
+
+using Table = std::map<std::string, std::vector<double>>;
+
+inline Table read_table(const std::filesystem::path& csv) {
+  std::ifstream in(csv);
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> names;
+  std::stringstream h(line);
+  for (std::string n; std::getline(h, n, ',');) names.push_back(n);
+  Table t;
+  while (std::getline(in, line)) {
+    std::stringstream ss(line);
+    std::size_t k = 0;
+    for (std::string v; std::getline(ss, v, ',') && k < names.size(); ++k)
+      t[names[k]].push_back(std::stod(v));
+  }
+  return t;
+}
+
+/// Runs the study into a fresh folder of the temp directory and returns its table. With
+/// CAPSULE_STUDY_REUSE=1 the runs already in that folder are kept (the film and folds
+/// studies resume from them; a level-3 fold run costs 25 min).
+inline Table run_study(const std::string& name, const std::string& args, const std::string& dir) {
+  const std::filesystem::path out = std::filesystem::temp_directory_path() / dir;
+  const char* reuse = std::getenv("CAPSULE_STUDY_REUSE");
+  if (!reuse || std::string(reuse) != "1") std::filesystem::remove_all(out);
+  EXPECT_EQ(capsule_status("study " + name + " " + args + " --out " + out.string()), 0);
+  return read_table(out / (name + ".csv"));
+}
+
+/// Largest stable step (geometric middle of its bracket) of one model, level and Ca.
+inline double dt_max(const Table& t, int dimension, int level, double ca) {
+  for (std::size_t i = 0; i < t.at("ca").size(); ++i)
+    if (t.at("dimension")[i] == dimension && t.at("mesh_level")[i] == level &&
+        std::abs(t.at("ca")[i] - ca) < 1e-9)
+      return std::sqrt(t.at("dt_stable")[i] * t.at("dt_unstable")[i]);
+  return NAN;
+}
+
+/// Eq. (2.17): V dt_max / ell = C dh_C Ca with one constant C per model. Checked for
+/// every row: C within a factor 1.6 of the model's median, and the limit proportional to
+/// Ca and to dh between rows (bisection brackets are within a factor 1.19).
+inline void expect_eq_2_17(const Table& t) {
+  for (const int dim : {2, 3}) {
+    std::vector<double> c;
+    for (std::size_t i = 0; i < t.at("ca").size(); ++i)
+      if (t.at("dimension")[i] == dim) c.push_back(t.at("c_2_17")[i]);
+    ASSERT_FALSE(c.empty()) << dim;
+    std::vector<double> sorted = c;
+    std::sort(sorted.begin(), sorted.end());
+    const double median = sorted[sorted.size() / 2];
+    for (double v : c) {
+      EXPECT_GT(v, median / 1.6) << "dimension " << dim;
+      EXPECT_LT(v, median * 1.6) << "dimension " << dim;
+    }
+  }
+}
+
+}  // namespace capsule::testing
