@@ -16,6 +16,7 @@
 #include <ctime>
 #include <iostream>
 #include <map>
+#include <regex>
 #include <sstream>
 
 #include "axisym/run.hpp"
@@ -112,6 +113,14 @@ std::filesystem::path default_out(const std::string& prefix, const Scene& s) {
   return std::filesystem::path("runs") / name;
 }
 
+/// The --out check of every command: empty when out may be written, else the message.
+std::string out_problem(const std::filesystem::path& out) {
+  const std::string why = capsule::common::check_output_dir(out);
+  return why.empty() ? why
+                     : "--out: " + out.string() + " is not allowed; allowed: a writable folder (" +
+                           why + ")";
+}
+
 // Testing aids of the checkpoint contract (not in --help): see threed::RunControl.
 struct CheckpointTesting {
   int restart_steps = 0;
@@ -128,11 +137,7 @@ int run_command(Scene s, const CheckpointTesting& testing = {},
                                 "allowed: pore, shear, extension");
   const std::filesystem::path out =
       s.out.empty() ? default_out("run", s) : std::filesystem::path(s.out);
-  if (const std::string why = common::check_output_dir(out); !why.empty())
-    return compare::input_error("run", "--out: " + out.string() +
-                                           " is not allowed; allowed: a "
-                                           "writable folder (" +
-                                           why + ")");
+  if (const std::string e = out_problem(out); !e.empty()) return compare::input_error("run", e);
   axisym::RunControl control;
   control.progress = [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); };
   common::RunResult r;
@@ -289,12 +294,6 @@ int main(int argc, char** argv) {
       if (!t || *t <= 0.0 || *t >= 0.5)
         return compare::input_error(
             "camax", "--tol: " + tol + " is not allowed; allowed: a number in (0, 0.5)");
-      const std::filesystem::path out =
-          s.out.empty() ? default_out("camax", s) : std::filesystem::path(s.out);
-      if (const std::string why = common::check_output_dir(out); !why.empty())
-        return compare::input_error(
-            "camax",
-            "--out: " + out.string() + " is not allowed; allowed: a writable folder (" + why + ")");
       compare::CamaxOptions o;
       o.tol = *t;
       o.continuation = continuation;
@@ -309,6 +308,10 @@ int main(int argc, char** argv) {
                                                    "0 < LO < HI <= 10");
         o.first_pair = {{*a, *b}};
       }
+      const std::filesystem::path out =
+          s.out.empty() ? default_out("camax", s) : std::filesystem::path(s.out);
+      if (const std::string e = out_problem(out); !e.empty())
+        return compare::input_error("camax", e);
       return compare::camax_command(s, o, out);
     }
     if (cmp->parsed() && camax_table) {
@@ -318,7 +321,9 @@ int main(int argc, char** argv) {
       for (std::string item; std::getline(list, item, ',');) {
         RawScene one = cmp_raw;
         one.size_ratio = item;
-        if (const auto err = to_scene(one, s)) return compare::input_error("compare", *err);
+        if (const auto err = to_scene(one, s))
+          return compare::input_error(
+              "compare", std::regex_replace(*err, std::regex("^--size-ratio:"), "--size-ratios:"));
         rs.push_back(s.size_ratio);
       }
       std::vector<int> ls;
@@ -339,10 +344,8 @@ int main(int argc, char** argv) {
                                     "--size-ratios: empty is not allowed; allowed: a list a,b,c");
       const std::filesystem::path out =
           s.out.empty() ? default_out("camax-table", s) : std::filesystem::path(s.out);
-      if (const std::string why = common::check_output_dir(out); !why.empty())
-        return compare::input_error(
-            "compare",
-            "--out: " + out.string() + " is not allowed; allowed: a writable folder (" + why + ")");
+      if (const std::string e = out_problem(out); !e.empty())
+        return compare::input_error("compare", e);
       return compare::camax_table_command(s, rs, ls, *t, out);
     }
     if (study->parsed()) {
@@ -355,10 +358,8 @@ int main(int argc, char** argv) {
         s.model = "both", s.scene = study_name;
         out = default_out("study", s);
       }
-      if (const std::string why = common::check_output_dir(out); !why.empty())
-        return compare::input_error(
-            "study",
-            "--out: " + out.string() + " is not allowed; allowed: a writable folder (" + why + ")");
+      if (const std::string e = out_problem(out); !e.empty())
+        return compare::input_error("study", e);
       return compare::study_command(study_name, study_quick, out);
     }
     if (cmp->parsed() && chart) {
@@ -380,10 +381,8 @@ int main(int argc, char** argv) {
         return compare::input_error("compare", "--ca: empty is not allowed; allowed: a list a,b,c");
       const std::filesystem::path out =
           s.out.empty() ? default_out("chart", s) : std::filesystem::path(s.out);
-      if (const std::string why = common::check_output_dir(out); !why.empty())
-        return compare::input_error(
-            "compare",
-            "--out: " + out.string() + " is not allowed; allowed: a writable folder (" + why + ")");
+      if (const std::string e = out_problem(out); !e.empty())
+        return compare::input_error("compare", e);
       std::error_code ec;
       const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
       return compare::chart_command(ec ? std::string(argv[0]) : self.string(), s, cas, *j, out);
@@ -393,10 +392,8 @@ int main(int argc, char** argv) {
       if (const auto err = to_scene(cmp_raw, s)) return compare::input_error("compare", *err);
       const std::filesystem::path out =
           s.out.empty() ? default_out("compare", s) : std::filesystem::path(s.out);
-      if (const std::string why = common::check_output_dir(out); !why.empty())
-        return compare::input_error(
-            "compare",
-            "--out: " + out.string() + " is not allowed; allowed: a writable folder (" + why + ")");
+      if (const std::string e = out_problem(out); !e.empty())
+        return compare::input_error("compare", e);
       return compare::compare_command(s, out);
     }
     if (plot->parsed()) {

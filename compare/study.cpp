@@ -42,14 +42,15 @@ common::RunResult run_model(const common::Scene& s) {
   return s.model == "3d" ? threed::run(s) : axisym::run(s);
 }
 
-/// Nominal node spacing dh_C of the capsule mesh, in ell: along the meridian for the
-/// axisymmetric model (8 2^level elements over pi a), sqrt(area per node) in 3D (P2
-/// nodes of the subdivided icosahedron; level 3 is the paper's 2562 nodes).
-double node_spacing(const common::Scene& s) {
+/// The element size dh_C of the capsule mesh, in ell (the paper's mesh size, section 2.5:
+/// O(0.1 a) for its 1280 elements): along the meridian for the axisymmetric model
+/// (8 2^level elements over pi a); in 3D the edge of an equilateral triangle of the mean
+/// element area (20 4^level elements on the sphere; level 3 gives 0.15 a).
+double element_size(const common::Scene& s) {
   const double a = s.size_ratio;
   if (s.model == "3d") {
-    const double nodes = 10.0 * std::pow(4.0, s.mesh + 1) + 2.0;
-    return std::sqrt(4.0 * std::numbers::pi * a * a / nodes);
+    const double area = 4.0 * std::numbers::pi * a * a / (20.0 * std::pow(4.0, s.mesh));
+    return std::sqrt(4.0 * area / std::sqrt(3.0));
   }
   return std::numbers::pi * a / (8.0 * std::pow(2.0, s.mesh));
 }
@@ -95,11 +96,17 @@ bool stable_step(const common::Scene& base, double dt, int steps, double& second
 }
 
 StabilityCell stability_cell(const std::string& model, int level, double ca, double c_guess,
-                             int steps) {
+                             int steps, int threads, const fs::path& cache) {
   StabilityCell c;
   c.model = model, c.level = level, c.ca = ca;
-  const common::Scene s = reference_scene(model, level, 1.1, ca);
-  c.dh = node_spacing(s);
+  if (const nlohmann::json j = read_json(cache); !j.is_null()) {  // measured before
+    c.dh = j["dh"], c.dt_stable = j["dt_stable"], c.dt_unstable = j["dt_unstable"];
+    c.probes = j["probes"], c.seconds = j["seconds"];
+    return c;
+  }
+  common::Scene s = reference_scene(model, level, 1.1, ca);
+  s.threads = threads;
+  c.dh = element_size(s);
   double dt = c_guess * c.dh * ca, lo = 0.0, hi = 0.0;
   // Bracket by factors of 2, then two bisections in log (the bracket within 1.19).
   while ((lo == 0.0 || hi == 0.0) && c.probes < 12) {
@@ -116,33 +123,53 @@ StabilityCell stability_cell(const std::string& model, int level, double ca, dou
     (stable_step(s, mid, steps, c.seconds) ? lo : hi) = mid;
   }
   c.dt_stable = lo, c.dt_unstable = hi;
+  fs::create_directories(cache.parent_path());
+  common::write_text_atomic(cache, nlohmann::json{{"dh", c.dh},
+                                                  {"dt_stable", lo},
+                                                  {"dt_unstable", hi},
+                                                  {"probes", c.probes},
+                                                  {"seconds", c.seconds}}
+                                           .dump() +
+                                       "\n");
   return c;
 }
 
 int stability_study(bool quick, const fs::path& out) {
+  struct Mesh {
+    std::string model;
+    int level;
+    std::vector<double> cas;
+    int threads;  // cells of one thread run two at a time
+  };
   const std::vector<double> cas =
       quick ? std::vector<double>{0.01, 0.1} : std::vector<double>{0.01, 0.03, 0.1};
-  std::vector<std::pair<std::string, int>> meshes = {{"axisym", 2}, {"axisym", 3}, {"3d", 1}};
-  if (!quick) meshes.insert(meshes.end(), {{"axisym", 4}, {"3d", 2}});
+  std::vector<Mesh> meshes = {{"axisym", 2, cas, 1}, {"axisym", 3, cas, 1}, {"3d", 1, cas, 1}};
+  // 3D level 3 at one Ca (two threads, about 5 min a stable probe): level 1 is too coarse
+  // (an element edge of 0.66 R on a capsule of radius 1.1 R) to show the trend alone.
+  if (!quick)
+    meshes.insert(meshes.end(), {{"axisym", 4, cas, 1}, {"3d", 2, cas, 1}, {"3d", 3, {0.1}, 2}});
   const int steps = 200;
   std::vector<StabilityCell> cells;
-  // Two cells at a time, one core each; the constant of eq. (2.17) measured on the coarse
-  // mesh seeds the finer ones.
-  for (const auto& [model, level] : meshes) {
-    double guess = model == "3d" ? 1.0 : 2.0;
+  // The constant of eq. (2.17) measured on the coarser mesh seeds the finer one. Each
+  // cell is kept in cells/, so that an interrupted study resumes.
+  for (const Mesh& mesh : meshes) {
+    double guess = mesh.model == "3d" ? 0.15 : 1.0;
     for (const StabilityCell& c : cells)
-      if (c.model == model && c.dt_stable > 0.0) guess = c.dt_stable / (c.dh * c.ca);
+      if (c.model == mesh.model && c.dt_stable > 0.0) guess = c.dt_stable / (c.dh * c.ca);
     std::vector<std::future<StabilityCell>> jobs;
-    for (double ca : cas) {
-      jobs.push_back(
-          std::async(std::launch::async, stability_cell, model, level, ca, guess, steps));
-      if (jobs.size() == 2) {
+    for (double ca : mesh.cas) {
+      const fs::path cache =
+          out / "cells" /
+          (mesh.model + "_l" + std::to_string(mesh.level) + "_ca" + fmt("%g", ca) + ".json");
+      jobs.push_back(std::async(std::launch::async, stability_cell, mesh.model, mesh.level, ca,
+                                guess, steps, mesh.threads, cache));
+      if (int(jobs.size()) * mesh.threads >= 2) {
         for (auto& j : jobs) cells.push_back(j.get());
         jobs.clear();
       }
     }
     for (auto& j : jobs) cells.push_back(j.get());
-    for (auto it = cells.end() - long(cas.size()); it != cells.end(); ++it)
+    for (auto it = cells.end() - long(mesh.cas.size()); it != cells.end(); ++it)
       std::printf(
           "%-6s level %d Ca %-5g dh %.4f: dt_max in [%.3g, %.3g], C = dt/(dh Ca) = "
           "%.3g (%d runs, %.0f s)\n",
@@ -172,13 +199,13 @@ int stability_study(bool quick, const fs::path& out) {
          "D}t_{max} / R'\nplot ";
     for (std::size_t m = 0; m < meshes.size(); ++m)
       g << (m ? ", " : "")
-        << "'stability.csv' skip 1 using ($1 == " << (meshes[m].first == "3d" ? 3 : 2)
-        << " && $2 == " << meshes[m].second << " ? $3 : NaN):5 with linespoints lw 2 pt "
-        << (meshes[m].first == "3d" ? 6 : 7) << " lc rgb '"
-        << level_colour(meshes[m].first, meshes[m].second) << "' title '"
-        << (meshes[m].first == "3d" ? "3D" : "axisym") << " level " << meshes[m].second << "'";
+        << "'stability.csv' skip 1 using ($1 == " << (meshes[m].model == "3d" ? 3 : 2)
+        << " && $2 == " << meshes[m].level << " ? $3 : NaN):5 with linespoints lw 2 pt "
+        << (meshes[m].model == "3d" ? 6 : 7) << " lc rgb '"
+        << level_colour(meshes[m].model, meshes[m].level) << "' title '"
+        << (meshes[m].model == "3d" ? "3D" : "axisym") << " level " << meshes[m].level << "'";
     g << "\nset xlabel '{/Symbol D}h_C / R'\nset ylabel 'V {/Symbol D}t_{max} / (R {/Symbol D}h_C "
-         "Ca)'\nunset logscale y\nset xrange [0.02:0.5]\nset yrange [0:1.5]\nset key top "
+         "Ca)'\nunset logscale y\nset xrange [0.02:1]\nset yrange [0:1.5]\nset key top "
          "right\nplot ";
     for (std::size_t k = 0; k < cas.size(); ++k)
       for (const int dim : {2, 3})
@@ -250,9 +277,9 @@ FilmRun film_run(const fs::path& dir, const common::Scene& s) {
 
 int film_study(bool quick, const fs::path& out) {
   const double ca = 0.02;
-  const std::vector<double> ratios =
-      quick ? std::vector<double>{0.9, 1.1, 1.3}
-            : std::vector<double>{0.9, 1.0, 1.1, 1.2, 1.3, 1.4, 1.5, 1.6};
+  // Up to the largest a/R the scene validation allows (1.5).
+  const std::vector<double> ratios = quick ? std::vector<double>{0.9, 1.1, 1.3}
+                                           : std::vector<double>{0.9, 1.0, 1.1, 1.2, 1.3, 1.4, 1.5};
   std::vector<std::pair<std::string, int>> meshes = {{"axisym", 2}, {"axisym", 3}, {"axisym", 4}};
   if (!quick) meshes.insert(meshes.end(), {{"3d", 1}, {"3d", 2}});
   std::vector<std::future<FilmRun>> jobs;
@@ -435,6 +462,14 @@ int folds_study(bool quick, const fs::path& out) {
     return 1;
   }
   const double lo = zones[0][0].get<double>(), hi = zones[0][1].get<double>();
+  // The axisymmetric radius at z = 0, the circle the 3D cross-sections oscillate about.
+  double r0 = NAN;
+  {
+    const auto p = read_columns(out / "axisym_l3" / "profile.csv", 3);
+    for (std::size_t i = 1; i < p[2].size() && !std::isfinite(r0); ++i)
+      if ((p[2][i - 1] > 0.0) != (p[2][i] > 0.0))
+        r0 = p[1][i - 1] + (p[1][i] - p[1][i - 1]) * p[2][i - 1] / (p[2][i - 1] - p[2][i]);
+  }
   std::vector<FoldsRow> rows;
   for (int level : levels) {
     common::Scene s = reference_scene("3d", level, ratio, ca);
@@ -443,7 +478,7 @@ int folds_study(bool quick, const fs::path& out) {
     std::fprintf(stderr, "study folds: 3D level %d ...\n", level);
     const nlohmann::json j = load_or_run(dir, s);
     FoldsRow f = fold_metrics(dir, lo, hi, 0.005);
-    f.level = level, f.dh = node_spacing(s), f.seconds = j.value("wall_seconds", 0.0);
+    f.level = level, f.dh = element_size(s), f.seconds = j.value("wall_seconds", 0.0);
     std::printf(
         "3D level %d (dh %.4f R): tau2 over theta/pi [%.3f, %.3f]: %d sign changes "
         "over %.3f R, wavelength %.4f R = %.2f dh, rms %.3f G_s; z = 0: mode %d, "
@@ -489,9 +524,11 @@ int folds_study(bool quick, const fs::path& out) {
       g << ", 'threed_l" << levels[k] << "/profile.csv' skip 1 using 1:5 with lines lw 1.5 lc rgb '"
         << colours[k % 3] << "' title '3D, level " << levels[k] << "'";
     g << "\nunset object 1\nset xlabel '{/Symbol f} / {/Symbol p} (z = 0)'\nset ylabel 'r / R'\n"
-         "set xrange [-1:1]\nplot ";
+         "set xrange [-1:1]\nset yrange [0.7:0.97]\nset key top center horizontal\nplot "
+      << (std::isfinite(r0) ? r0 : 0.0)
+      << " with lines lw 3 lc rgb '#1f4e9c' title 'axisymmetric, level 3'";
     for (std::size_t k = 0; k < levels.size(); ++k)
-      g << (k ? ", " : "") << "'threed_l" << levels[k]
+      g << ", 'threed_l" << levels[k]
         << "/cross_section.csv' skip 1 using (atan2($2, $1) / pi):(sqrt($1**2 + $2**2)) with "
            "lines lw 1.5 lc rgb '"
         << colours[k % 3] << "' title '3D, level " << levels[k] << "'";

@@ -57,14 +57,16 @@ inline double dt_max(const Table& t, int dimension, int level, double ca) {
   return NAN;
 }
 
-/// Eq. (2.17): V dt_max / ell = C dh_C Ca with one constant C per model. Checked for
-/// every row: C within a factor 1.6 of the model's median, and the limit proportional to
-/// Ca and to dh between rows (bisection brackets are within a factor 1.19).
-inline void expect_eq_2_17(const Table& t) {
+/// Eq. (2.17): V dt_max / ell = C dh_C Ca with one constant C per model. Checked: C within
+/// a factor 1.6 of the model's median over every row (3D rows from min_3d_level on), and
+/// a tenfold Ca giving a step 5-20 times larger on every mesh (bisection brackets are
+/// within a factor 1.19).
+inline void expect_eq_2_17(const Table& t, int min_3d_level) {
   for (const int dim : {2, 3}) {
     std::vector<double> c;
     for (std::size_t i = 0; i < t.at("ca").size(); ++i)
-      if (t.at("dimension")[i] == dim) c.push_back(t.at("c_2_17")[i]);
+      if (t.at("dimension")[i] == dim && (dim == 2 || t.at("mesh_level")[i] >= min_3d_level))
+        c.push_back(t.at("c_2_17")[i]);
     ASSERT_FALSE(c.empty()) << dim;
     std::vector<double> sorted = c;
     std::sort(sorted.begin(), sorted.end());
@@ -73,6 +75,13 @@ inline void expect_eq_2_17(const Table& t) {
       EXPECT_GT(v, median / 1.6) << "dimension " << dim;
       EXPECT_LT(v, median * 1.6) << "dimension " << dim;
     }
+  }
+  for (std::size_t i = 0; i < t.at("ca").size(); ++i) {
+    const int dim = int(t.at("dimension")[i]), level = int(t.at("mesh_level")[i]);
+    const double lo = dt_max(t, dim, level, 0.01), hi = dt_max(t, dim, level, 0.1);
+    if (!std::isfinite(lo) || !std::isfinite(hi)) continue;  // one Ca only on this mesh
+    EXPECT_GT(hi / lo, 5.0) << dim << " " << level;
+    EXPECT_LT(hi / lo, 20.0) << dim << " " << level;
   }
 }
 

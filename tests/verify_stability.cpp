@@ -9,13 +9,7 @@ using namespace capsule::testing;
 TEST(StabilityLimit, CoarseMeshesFollowEq217) {
   const Table t = run_study("stability", "--quick", "capsule-verify-stability");
   ASSERT_EQ(t.at("ca").size(), 6u);
-  expect_eq_2_17(t);
-  // Proportional to Ca: a tenfold Ca gives a step 5-20 times larger.
-  for (const auto& [dim, level] : {std::pair{2, 2}, std::pair{2, 3}, std::pair{3, 1}}) {
-    const double ratio = dt_max(t, dim, level, 0.1) / dt_max(t, dim, level, 0.01);
-    EXPECT_GT(ratio, 5.0) << dim << " " << level;
-    EXPECT_LT(ratio, 20.0) << dim << " " << level;
-  }
+  expect_eq_2_17(t, 1);
   // Proportional to dh: halving the axisymmetric elements halves the step (1.4-2.9).
   const double refine = dt_max(t, 2, 2, 0.01) / dt_max(t, 2, 3, 0.01);
   EXPECT_GT(refine, 1.4);
