@@ -116,13 +116,13 @@ void write_table(const fs::path& out) {
         std::pair{"pdfcairo size 7.5in,3.2in enhanced font 'Sans,9'", "pdf"}}) {
     g << "reset\nset terminal " << term << "\nset output 'camax." << ext
       << "'\nset multiplot layout 1,2 title 'Ca_{max}, circular pore (bracket: steady to "
-         "elongating)'\nset xlabel 'a / R'\nset key top right\nset grid\n"
+         "elongating)'\nset xlabel 'a / R'\nset key top right\nset grid\nset offsets 0.05, 0.05, 0, 0\n"
       << "set ylabel 'Ca_{max} = {/Symbol m} V / G_s'\nplot ";
     for (int b = 0; b < blocks; ++b)
       g << (b ? ", " : "") << "'camax.dat' index " << b
         << " using 1:2:3:4 with yerrorlines lw 2 pt 7 lc rgb '" << colours[b % 6] << "' title '"
         << titles[b] << "'";
-    g << "\nset ylabel 'Ca_{max} 3D / axisymmetric'\nset yrange [0.9:1.35]\nplot 1.1 with "
+    g << "\nset ylabel 'Ca_{max} 3D / axisymmetric'\nset yrange [0.9:1.7]\nplot 1.1 with "
          "lines dt 2 lc rgb 'black' title 'paper: about 1.1'";
     for (int b = 0; b < blocks; ++b)
       if (titles[b].rfind("3D", 0) == 0)

@@ -227,6 +227,7 @@ struct FilmRun {
   double size_ratio = 0;
   std::string model;
   int level = 0;
+  double wall_mesh = 0;  // 3D: the wall element size (0: the level's default)
   std::string outcome;
   double velocity = NAN, volume = NAN, film = NAN, seconds = 0;
 };
@@ -262,7 +263,7 @@ std::vector<std::vector<double>> read_columns(const fs::path& file, std::size_t 
 FilmRun film_run(const fs::path& dir, const common::Scene& s) {
   const nlohmann::json j = load_or_run(dir, s);
   FilmRun f;
-  f.size_ratio = s.size_ratio, f.model = s.model, f.level = s.mesh;
+  f.size_ratio = s.size_ratio, f.model = s.model, f.level = s.mesh, f.wall_mesh = s.wall_mesh;
   f.outcome = j.value("outcome", "");
   const auto& m = j["metrics"];
   auto num = [&m](const char* k) { return m[k].is_number() ? m[k].get<double>() : NAN; };
@@ -280,25 +281,39 @@ int film_study(bool quick, const fs::path& out) {
   // Up to the largest a/R the scene validation allows (1.5).
   const std::vector<double> ratios = quick ? std::vector<double>{0.9, 1.1, 1.3}
                                            : std::vector<double>{0.9, 1.0, 1.1, 1.2, 1.3, 1.4, 1.5};
-  std::vector<std::pair<std::string, int>> meshes = {{"axisym", 2}, {"axisym", 3}, {"axisym", 4}};
-  if (!quick) meshes.insert(meshes.end(), {{"3d", 1}, {"3d", 2}});
+  // The axisymmetric model refines its meridian (levels 2-4). The 3D model refines its
+  // wall at capsule level 2 (element 0.2 -> 0.14 R): the near-singular wall integrals
+  // are what the film strains, and level 1 is no use here (its velocity is 4 % off at
+  // a/R = 0.9, 13 % at 1.0, and at 1.1 a run stalled in the wall quadrature for 10 min).
+  struct Mesh {
+    std::string model;
+    int level;
+    double wall_mesh;
+    double max_ratio;
+  };
+  std::vector<Mesh> meshes = {
+      {"axisym", 2, 0.0, 9.0}, {"axisym", 3, 0.0, 9.0}, {"axisym", 4, 0.0, 9.0}};
+  if (!quick) meshes.insert(meshes.end(), {{"3d", 2, 0.0, 1.1}, {"3d", 2, 0.14, 1.1}});
+  auto name = [](const Mesh& m) {
+    return m.model + "_l" + std::to_string(m.level) +
+           (m.wall_mesh > 0 ? "_wall" + fmt("%g", m.wall_mesh) : std::string());
+  };
   std::vector<std::future<FilmRun>> jobs;
   std::vector<FilmRun> runs;
   for (double r : ratios)
-    for (const auto& [model, level] : meshes) {
-      // 3D beyond a/R = 1.3 would need a finer wall and capsule mesh than levels 1-2
-      // give (the film is thinner than an element): the axisymmetric model answers it.
-      if (model == "3d" && r > 1.3 + 1e-9) continue;
-      common::Scene s = reference_scene(model, level, r, ca);
-      const fs::path dir = out / ("a" + fmt("%.4g", r)) / (model + "_l" + std::to_string(level));
-      jobs.push_back(std::async(std::launch::async, film_run, dir, s));
+    for (const Mesh& m : meshes) {
+      if (r > m.max_ratio + 1e-9) continue;
+      common::Scene s = reference_scene(m.model, m.level, r, ca);
+      s.wall_mesh = m.wall_mesh;
+      jobs.push_back(
+          std::async(std::launch::async, film_run, out / ("a" + fmt("%.4g", r)) / name(m), s));
       if (jobs.size() == 2) {
         for (auto& j : jobs) runs.push_back(j.get());
         jobs.clear();
       }
     }
   for (auto& j : jobs) runs.push_back(j.get());
-  // Converged at a/R: the finest two levels of a model agree on the velocity, and the
+  // Converged at a/R: the two finest meshes of a model agree on the velocity, and the
   // finest keeps the volume, within the tolerances of each model's verification tests.
   struct Verdict {
     double size_ratio;
@@ -306,40 +321,46 @@ int film_study(bool quick, const fs::path& out) {
     double dv, dvol, film;
     bool ok;
   };
+  auto finer = [](const FilmRun& a, const FilmRun& b) {  // a finer than b
+    if (a.level != b.level) return a.level > b.level;
+    const double wa = a.wall_mesh > 0 ? a.wall_mesh : 1.0, wb = b.wall_mesh > 0 ? b.wall_mesh : 1.0;
+    return wa < wb;
+  };
   std::vector<Verdict> verdicts;
   for (double r : ratios)
     for (const std::string model : {"axisym", "3d"}) {
       const FilmRun *fine = nullptr, *coarse = nullptr;
       for (const FilmRun& f : runs)
         if (f.model == model && std::abs(f.size_ratio - r) < 1e-9) {
-          if (!fine || f.level > fine->level)
+          if (!fine || finer(f, *fine))
             coarse = fine, fine = &f;
-          else if (!coarse || f.level > coarse->level)
+          else if (!coarse || finer(f, *coarse))
             coarse = &f;
         }
       if (!fine || !coarse) continue;
-      const double tol_v = model == "3d" ? 0.02 : 0.005, tol_vol = model == "3d" ? 2e-3 : 1e-3;
+      const double tol_v = 0.005, tol_vol = model == "3d" ? 2e-3 : 1e-3;
       const double dv = std::abs(fine->velocity / coarse->velocity - 1.0);
       const double dvol = std::abs(fine->volume - 1.0);
       verdicts.push_back({r, model, dv, dvol, fine->film,
                           fine->outcome == "steady" && dv < tol_v && dvol < tol_vol});
     }
-  std::vector<std::vector<double>> cols(9);
+  std::vector<std::vector<double>> cols(10);
   for (const FilmRun& f : runs) {
     const double row[] = {f.size_ratio,
                           f.model == "3d" ? 3.0 : 2.0,
                           double(f.level),
+                          f.wall_mesh,
                           f.outcome == "steady" ? 1.0 : 0.0,
                           std::isfinite(f.velocity) ? f.velocity : 0.0,
                           std::isfinite(f.volume) ? f.volume : 0.0,
                           std::isfinite(f.film) ? f.film : 0.0,
                           f.seconds,
                           ca};
-    for (int k = 0; k < 9; ++k) cols[k].push_back(row[k]);
+    for (int k = 0; k < 10; ++k) cols[k].push_back(row[k]);
   }
   common::write_csv(out / "film.csv",
-                    {"size_ratio", "dimension", "mesh_level", "steady", "velocity", "volume",
-                     "film", "wall_seconds", "ca"},
+                    {"size_ratio", "dimension", "mesh_level", "wall_mesh", "steady", "velocity",
+                     "volume", "film", "wall_seconds", "ca"},
                     cols);
   nlohmann::json limits;
   for (const std::string model : {"axisym", "3d"}) {
@@ -366,15 +387,20 @@ int film_study(bool quick, const fs::path& out) {
       std::ostringstream p;
       for (std::size_t m = 0; m < meshes.size(); ++m)
         p << (m ? ", " : "")
-          << "'film.csv' skip 1 using ($2 == " << (meshes[m].first == "3d" ? 3 : 2)
-          << " && $3 == " << meshes[m].second << " ? $1 : NaN):" << column
-          << " with linespoints lw 2 pt 7 lc rgb '"
-          << level_colour(meshes[m].first, meshes[m].second) << "' title '"
-          << (meshes[m].first == "3d" ? "3D" : "axisym") << " level " << meshes[m].second << "'";
+          << "'film.csv' skip 1 using ($2 == " << (meshes[m].model == "3d" ? 3 : 2)
+          << " && $3 == " << meshes[m].level << " && abs($4 - " << meshes[m].wall_mesh
+          << ") < 1e-9 && $5 == 1 ? $1 : NaN):" << column
+          << " smooth unique with linespoints lw 2 pt " << (meshes[m].wall_mesh > 0 ? 6 : 7)
+          << " lc rgb '"
+          << level_colour(meshes[m].model, meshes[m].level + (meshes[m].wall_mesh > 0))
+          << "' title '" << (meshes[m].model == "3d" ? "3D" : "axisym") << " level "
+          << meshes[m].level
+          << (meshes[m].wall_mesh > 0 ? ", wall " + fmt("%g", meshes[m].wall_mesh) : std::string())
+          << "'";
       return p.str();
     };
-    g << series("5") << "\nset ylabel '|volume - 1|'\nset logscale y\nset format y '10^{%L}'\nplot "
-      << series("(abs($6 - 1))") << "\nunset multiplot\nunset output\n";
+    g << series("6") << "\nset ylabel '|volume - 1|'\nset logscale y\nset format y '10^{%L}'\nplot "
+      << series("(abs($7 - 1))") << "\nunset multiplot\nunset output\n";
   }
   const std::string script = g.str();
   const bool plotted = run_gnuplot(out, "film.gp", script);

@@ -32,22 +32,39 @@ TEST(FailureStudy, StabilityLimitFollowsEq217) {
 
 TEST(FailureStudy, ThinFilmLimit) {
   const Table t = run_study("film", "", "capsule-study-film");
-  // The film narrows as the capsule grows; the reference size ratio a/R = 1.1 is inside
-  // the converged range of both models (the comparison of section 3 relies on it).
-  double last = 1.0;
-  for (std::size_t i = 0; i < t.at("size_ratio").size(); ++i)
-    if (t.at("dimension")[i] == 2 && t.at("mesh_level")[i] == 4) {
-      EXPECT_LT(t.at("film")[i], last) << t.at("size_ratio")[i];
-      last = t.at("film")[i];
-    }
   const std::string limits =
       slurp(std::filesystem::temp_directory_path() / "capsule-study-film" / "film.json");
   const auto number = [&limits](const std::string& key) {
     const auto p = limits.find("\"" + key + "\":");
     return p == std::string::npos ? NAN : std::strtod(limits.c_str() + p + key.size() + 3, nullptr);
   };
-  EXPECT_GE(number("axisym"), 1.1);
-  EXPECT_GE(number("3d"), 1.1);
+  // Axisymmetric: levels 3 and 4 agree on v to 0.13 % and keep the volume to 1.1e-4 up to
+  // a/R = 1.3 (film 0.077 R); at 1.4 level 3 does not reach a steady state and level 4
+  // loses 2e-3 of the volume (measured). The limit is a bracket, not a point.
+  EXPECT_GE(number("axisym"), 1.2);
+  EXPECT_LE(number("axisym"), 1.4);
+  // The film narrows with a/R over the converged range (the reference a/R = 1.1 inside).
+  double last = 1.0;
+  for (std::size_t i = 0; i < t.at("size_ratio").size(); ++i)
+    if (t.at("dimension")[i] == 2 && t.at("mesh_level")[i] == 4 &&
+        t.at("size_ratio")[i] <= number("axisym") + 1e-9) {
+      EXPECT_LT(t.at("film")[i], last) << t.at("size_ratio")[i];
+      last = t.at("film")[i];
+    }
+  // 3D level 2: refining the wall (0.2 -> 0.14 R) moves v by more as the film thins
+  // (measured 0.50, 0.78, 1.38 % at a/R = 0.9, 1.0, 1.1): the wall elements are larger
+  // than the film. Within 0.5 % only at a/R = 0.9.
+  std::vector<double> change;
+  for (const double r : {0.9, 1.0, 1.1}) {
+    double coarse = NAN, fine = NAN;
+    for (std::size_t i = 0; i < t.at("size_ratio").size(); ++i)
+      if (t.at("dimension")[i] == 3 && std::abs(t.at("size_ratio")[i] - r) < 1e-9)
+        (t.at("wall_mesh")[i] > 0 ? fine : coarse) = t.at("velocity")[i];
+    change.push_back(std::abs(fine / coarse - 1.0));
+  }
+  EXPECT_LT(change[0], change[1]);
+  EXPECT_LT(change[1], change[2]);
+  EXPECT_GE(number("3d"), 0.9);
 }
 
 TEST(FailureStudy, FoldWavelengthFollowsTheMesh) {
