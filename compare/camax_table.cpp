@@ -116,7 +116,8 @@ void write_table(const fs::path& out) {
         std::pair{"pdfcairo size 7.5in,3.2in enhanced font 'Sans,9'", "pdf"}}) {
     g << "reset\nset terminal " << term << "\nset output 'camax." << ext
       << "'\nset multiplot layout 1,2 title 'Ca_{max}, circular pore (bracket: steady to "
-         "elongating)'\nset xlabel 'a / R'\nset key top right\nset grid\nset offsets 0.05, 0.05, 0, 0\n"
+         "elongating)'\nset xlabel 'a / R'\nset key top right\nset grid\nset offsets 0.05, 0.05, "
+         "0, 0\n"
       << "set ylabel 'Ca_{max} = {/Symbol m} V / G_s'\nplot ";
     for (int b = 0; b < blocks; ++b)
       g << (b ? ", " : "") << "'camax.dat' index " << b
