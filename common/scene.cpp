@@ -41,35 +41,17 @@ std::string_view strip_plus(std::string_view s) {
 
 }  // namespace
 
+// The persisted fields (all but the output folder and --quiet), listed once for both ways.
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(Scene, model, pore, scene, law, skalak_c, size_ratio, ca, mesh,
+                                   t_end, dt, threads, entrance_b, steady_tol, wall_mesh)
+
 std::string scene_to_json(const Scene& s) {
-  const nlohmann::json j = {{"model", s.model},
-                            {"pore", s.pore},
-                            {"scene", s.scene},
-                            {"law", s.law},
-                            {"skalak_c", s.skalak_c},
-                            {"size_ratio", s.size_ratio},
-                            {"ca", s.ca},
-                            {"mesh", s.mesh},
-                            {"t_end", s.t_end},
-                            {"dt", s.dt},
-                            {"threads", s.threads},
-                            {"entrance_b", s.entrance_b},
-                            {"steady_tol", s.steady_tol},
-                            {"wall_mesh", s.wall_mesh}};
-  return j.dump();
+  return nlohmann::json(s).dump();
 }
 
 std::optional<Scene> scene_from_json(const std::string& text) {
   try {
-    const nlohmann::json j = nlohmann::json::parse(text);
-    Scene s;
-    j.at("model").get_to(s.model), j.at("pore").get_to(s.pore), j.at("scene").get_to(s.scene);
-    j.at("law").get_to(s.law), j.at("skalak_c").get_to(s.skalak_c);
-    j.at("size_ratio").get_to(s.size_ratio), j.at("ca").get_to(s.ca);
-    j.at("mesh").get_to(s.mesh), j.at("t_end").get_to(s.t_end), j.at("dt").get_to(s.dt);
-    j.at("threads").get_to(s.threads), j.at("entrance_b").get_to(s.entrance_b);
-    j.at("steady_tol").get_to(s.steady_tol), j.at("wall_mesh").get_to(s.wall_mesh);
-    return s;
+    return nlohmann::json::parse(text).get<Scene>();
   } catch (const nlohmann::json::exception&) {
     return std::nullopt;
   }

@@ -58,19 +58,6 @@ void write_circles(const fs::path& file, double r0) {
   common::write_csv(file, {"x_axisym", "y_axisym", "x_wall", "y_wall"}, {cx, cy, wx, wy});
 }
 
-double radius_at_z0_csv(const fs::path& profile_csv) {
-  std::ifstream in(profile_csv);
-  std::string line;
-  std::getline(in, line);
-  common::Profile p;
-  while (std::getline(in, line)) {
-    double th, y, z;
-    if (std::sscanf(line.c_str(), "%lf,%lf,%lf", &th, &y, &z) != 3) continue;
-    p.theta_over_pi.push_back(th), p.y.push_back(y), p.z.push_back(z);
-  }
-  return radius_at_z0(p);
-}
-
 std::string figure_script(const std::vector<Series>& series, const std::string& title,
                           bool cross_section, double r0) {
   const nlohmann::json& ref = series.front().summary;
@@ -165,6 +152,29 @@ nlohmann::json read_json(const fs::path& p) {
   } catch (const nlohmann::json::exception&) {
     return {};
   }
+}
+
+double radius_at_z0_csv(const fs::path& profile_csv) {
+  const auto c = read_csv_columns(profile_csv, 3);
+  common::Profile p;
+  p.theta_over_pi = c[0], p.y = c[1], p.z = c[2];
+  return radius_at_z0(p);
+}
+
+std::vector<std::vector<double>> read_csv_columns(const fs::path& file, std::size_t n) {
+  std::vector<std::vector<double>> cols(n);
+  std::ifstream in(file);
+  std::string line;
+  std::getline(in, line);
+  while (std::getline(in, line)) {
+    std::stringstream ss(line);
+    std::vector<double> v;
+    for (std::string item; std::getline(ss, item, ',');)
+      v.push_back(std::strtod(item.c_str(), nullptr));
+    if (v.size() < n) continue;
+    for (std::size_t k = 0; k < n; ++k) cols[k].push_back(v[k]);
+  }
+  return cols;
 }
 
 double radius_at_z0(const common::Profile& p) {

@@ -6,6 +6,7 @@
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "common/run_result.hpp"
 
@@ -27,6 +28,12 @@ Agreement agreement(const common::RunResult& axisym, const common::RunResult& th
 
 /// Radius of a profile where it crosses z = 0 (z from the centre of mass); NaN if none.
 double radius_at_z0(const common::Profile& p);
+
+/// The same from a profile.csv file (theta_over_pi, y, z, ...).
+double radius_at_z0_csv(const std::filesystem::path& profile_csv);
+
+/// The first n columns of a CSV file with a header line; rows with fewer are skipped.
+std::vector<std::vector<double>> read_csv_columns(const std::filesystem::path& file, std::size_t n);
 
 /// The JSON of a file (summary.json, comparison.json); null when missing or unreadable.
 nlohmann::json read_json(const std::filesystem::path& p);

@@ -16,7 +16,6 @@
 #include <ctime>
 #include <iostream>
 #include <map>
-#include <regex>
 #include <sstream>
 
 #include "axisym/run.hpp"
@@ -111,6 +110,14 @@ std::filesystem::path default_out(const std::string& prefix, const Scene& s) {
   std::snprintf(name, sizeof name, "%s-%s-%s-%s-a%g-ca%g", stamp, prefix.c_str(), s.model.c_str(),
                 s.scene.c_str(), s.size_ratio, s.ca);
   return std::filesystem::path("runs") / name;
+}
+
+/// The items of a comma-separated option value.
+std::vector<std::string> split_list(const std::string& text) {
+  std::vector<std::string> items;
+  std::stringstream ss(text);
+  for (std::string item; std::getline(ss, item, ',');) items.push_back(item);
+  return items;
 }
 
 /// The --out check of every command: empty when out may be written, else the message.
@@ -317,18 +324,16 @@ int main(int argc, char** argv) {
     if (cmp->parsed() && camax_table) {
       Scene s;
       std::vector<double> rs;
-      std::stringstream list(ratios);
-      for (std::string item; std::getline(list, item, ',');) {
+      for (const std::string& item : split_list(ratios)) {
         RawScene one = cmp_raw;
         one.size_ratio = item;
+        // The scene check names --size-ratio; the option given was --size-ratios.
         if (const auto err = to_scene(one, s))
-          return compare::input_error(
-              "compare", std::regex_replace(*err, std::regex("^--size-ratio:"), "--size-ratios:"));
+          return compare::input_error("compare", "--size-ratios" + err->substr(err->find(':')));
         rs.push_back(s.size_ratio);
       }
       std::vector<int> ls;
-      std::stringstream llist(levels);
-      for (std::string item; std::getline(llist, item, ',');) {
+      for (const std::string& item : split_list(levels)) {
         const auto l = common::parse_int(item);
         if (!l || *l < 1 || *l > 5)
           return compare::input_error(
@@ -365,9 +370,8 @@ int main(int argc, char** argv) {
     if (cmp->parsed() && chart) {
       // Each Ca of the list validated as a scene of its own.
       std::vector<double> cas;
-      std::stringstream list(cmp_raw.ca);
       Scene s;
-      for (std::string item; std::getline(list, item, ',');) {
+      for (const std::string& item : split_list(cmp_raw.ca)) {
         RawScene one = cmp_raw;
         one.ca = item;
         if (const auto err = to_scene(one, s)) return compare::input_error("compare", *err);

@@ -243,23 +243,6 @@ nlohmann::json load_or_run(const fs::path& dir, const common::Scene& s) {
   return j;
 }
 
-/// Columns of a CSV file with a header line (profile.csv, cross_section.csv).
-std::vector<std::vector<double>> read_columns(const fs::path& file, std::size_t n) {
-  std::vector<std::vector<double>> cols(n);
-  std::ifstream in(file);
-  std::string line;
-  std::getline(in, line);
-  while (std::getline(in, line)) {
-    std::stringstream ss(line);
-    std::vector<double> v;
-    for (std::string item; std::getline(ss, item, ',');)
-      v.push_back(std::strtod(item.c_str(), nullptr));
-    if (v.size() < n) continue;
-    for (std::size_t k = 0; k < n; ++k) cols[k].push_back(v[k]);
-  }
-  return cols;
-}
-
 FilmRun film_run(const fs::path& dir, const common::Scene& s) {
   const nlohmann::json j = load_or_run(dir, s);
   FilmRun f;
@@ -271,7 +254,7 @@ FilmRun film_run(const fs::path& dir, const common::Scene& s) {
   f.seconds = j.value("wall_seconds", 0.0);
   // The narrowest gap between membrane and wall, from the profile (y is the distance
   // from the axis in the yz plane, in R).
-  const auto prof = read_columns(dir / "profile.csv", 3);
+  const auto prof = read_csv_columns(dir / "profile.csv", 3);
   f.film = prof[1].empty() ? NAN : 1.0 - *std::max_element(prof[1].begin(), prof[1].end());
   return f;
 }
@@ -428,7 +411,7 @@ struct FoldsRow {
 // wavelength; the z = 0 cross-section gives the dominant azimuthal mode of r(phi).
 FoldsRow fold_metrics(const fs::path& dir, double zone_lo, double zone_hi, double eps) {
   FoldsRow f;
-  const auto p = read_columns(dir / "profile.csv", 5);
+  const auto p = read_csv_columns(dir / "profile.csv", 5);
   int sign = 0;
   double sum2 = 0.0;
   int n = 0;
@@ -445,7 +428,7 @@ FoldsRow fold_metrics(const fs::path& dir, double zone_lo, double zone_hi, doubl
   f.tau2_rms = n > 0 ? std::sqrt(sum2 / n) : NAN;
   f.wavelength = f.sign_changes > 0 ? 2.0 * f.zone_arclength / f.sign_changes : NAN;
   // r(phi) resampled on a uniform grid, then the discrete Fourier amplitudes of modes >= 2.
-  const auto c = read_columns(dir / "cross_section.csv", 2);
+  const auto c = read_csv_columns(dir / "cross_section.csv", 2);
   const int m = 512;
   if (c[0].size() > 8) {
     std::vector<std::pair<double, double>> rp;
@@ -489,13 +472,7 @@ int folds_study(bool quick, const fs::path& out) {
   }
   const double lo = zones[0][0].get<double>(), hi = zones[0][1].get<double>();
   // The axisymmetric radius at z = 0, the circle the 3D cross-sections oscillate about.
-  double r0 = NAN;
-  {
-    const auto p = read_columns(out / "axisym_l3" / "profile.csv", 3);
-    for (std::size_t i = 1; i < p[2].size() && !std::isfinite(r0); ++i)
-      if ((p[2][i - 1] > 0.0) != (p[2][i] > 0.0))
-        r0 = p[1][i - 1] + (p[1][i] - p[1][i - 1]) * p[2][i - 1] / (p[2][i - 1] - p[2][i]);
-  }
+  const double r0 = radius_at_z0_csv(out / "axisym_l3" / "profile.csv");
   std::vector<FoldsRow> rows;
   for (int level : levels) {
     common::Scene s = reference_scene("3d", level, ratio, ca);
