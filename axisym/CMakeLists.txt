@@ -1,5 +1,5 @@
 add_library(capsule_axisym ring_kernel.cpp spline.cpp meridian.cpp boundary.cpp model.cpp operators.cpp run.cpp
   steady.cpp)
+# KINSOL for the steady branch (steady.cpp); time stepping is the common driver's.
 target_link_libraries(capsule_axisym PUBLIC capsule_common
-  PRIVATE SUNDIALS::cvode SUNDIALS::arkode SUNDIALS::nvecserial SUNDIALS::sunmatrixdense
-  SUNDIALS::sunlinsoldense SUNDIALS::kinsol)
+  PRIVATE SUNDIALS::kinsol SUNDIALS::nvecserial SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense)

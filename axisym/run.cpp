@@ -1,18 +1,9 @@
 #include "axisym/run.hpp"
 
-#include <arkode/arkode_erkstep.h>
-#include <cvode/cvode.h>
-#include <nvector/nvector_serial.h>
-#include <sundials/sundials_context.h>
-#include <sunlinsol/sunlinsol_dense.h>
-#include <sunmatrix/sunmatrix_dense.h>
-
+#include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
-#include <memory>
 #include <numbers>
-#include <stdexcept>
 
 namespace capsule::axisym {
 
@@ -52,28 +43,14 @@ common::Profile profile_of(const Model& m) {
   return p;
 }
 
-namespace {
+int default_restart_steps(int mesh_level) {
+  // About a minute of wall time per segment on one core (a BDF step costs about 1 ms at
+  // level 1 and 30 ms at level 5): most runs never restart, a long fine one every minute.
+  static const int steps[] = {0, 40000, 20000, 8000, 3000, 1000};
+  return steps[std::clamp(mesh_level, 1, 5)];
+}
 
-struct Sundials {
-  SUNContext ctx = nullptr;
-  N_Vector y = nullptr;
-  SUNMatrix a = nullptr;
-  SUNLinearSolver ls = nullptr;
-  void* cvode = nullptr;
-  void* erk = nullptr;
-  explicit Sundials(int n) {
-    if (SUNContext_Create(nullptr, &ctx) != 0) throw std::runtime_error("SUNContext_Create");
-    y = N_VNew_Serial(n, ctx);
-  }
-  ~Sundials() {
-    if (cvode) CVodeFree(&cvode);
-    if (erk) ERKStepFree(&erk);
-    if (ls) SUNLinSolFree(ls);
-    if (a) SUNMatDestroy(a);
-    if (y) N_VDestroy(y);
-    if (ctx) SUNContext_Free(&ctx);
-  }
-};
+namespace {
 
 bool state_valid(const Model& m) {
   const Meridian& mer = m.meridian();
@@ -86,69 +63,101 @@ bool state_valid(const Model& m) {
   return true;
 }
 
-int rhs_callback(sunrealtype, N_Vector y, N_Vector ydot, void* data) {
-  auto* model = static_cast<Model*>(data);
-  model->unpack(N_VGetArrayPointer(y));
-  if (!state_valid(*model)) return 1;  // recoverable: the integrator retries a smaller step
-  model->rhs(N_VGetArrayPointer(y), N_VGetArrayPointer(ydot));
-  const int n = model->state_size();
-  const double* d = N_VGetArrayPointer(ydot);
-  for (int i = 0; i < n; ++i)
-    if (!std::isfinite(d[i])) return 1;
-  return 0;
+// The model as the run driver sees it.
+class AxisymDynamics final : public common::Dynamics {
+ public:
+  explicit AxisymDynamics(Model& m) : m_(m) {}
+  int state_size() const override { return m_.state_size(); }
+  std::vector<double> initial_state() const override { return m_.initial_state(); }
+  bool rhs(const double* y, double* ydot) override {
+    m_.unpack(y);
+    if (!state_valid(m_)) return false;
+    m_.rhs(y, ydot);
+    return std::all_of(ydot, ydot + m_.state_size(), [](double d) { return std::isfinite(d); });
+  }
+  bool jacobian(const double* y, double* jac) override {
+    m_.unpack(y);
+    if (!state_valid(m_)) return false;
+    Eigen::MatrixXd j;
+    m_.jacobian(y, j);
+    if (!j.allFinite()) return false;
+    std::copy(j.data(), j.data() + j.size(), jac);  // both column-major
+    return true;
+  }
+  std::optional<common::SampleValues> sample(const double* y) override {
+    m_.unpack(y);
+    if (!state_valid(m_)) return std::nullopt;
+    last_ = m_.velocities();
+    if (!std::isfinite(last_.centroid)) return std::nullopt;
+    const Meridian& mer = m_.meridian();
+    const auto [lo, hi] = std::minmax_element(mer.z().begin(), mer.z().end());
+    return common::SampleValues{mer.area() / m_.initial_area(),
+                                mer.volume() / m_.initial_volume(),
+                                *hi - *lo,
+                                mer.z().front() - mer.z().back(),
+                                last_.centroid,
+                                last_.pressure_drop};
+  }
+  // The entrance scene is steady only once the capsule is wholly inside the tube.
+  bool counts_for_outcome() const override {
+    return m_.options().scene != SceneKind::Entrance || m_.meridian().z().back() > 1.0;
+  }
+  long rhs_evaluations() const override { return m_.rhs_evaluations(); }
+  const Velocities& last_velocities() const { return last_; }
+
+ private:
+  Model& m_;
+  Velocities last_;
+};
+
+common::Integration integration(const common::Scene& s, const RunControl& control) {
+  common::Integration how;
+  how.label = "axisym";
+  how.t_end = s.t_end;
+  how.model_jacobian = control.model_jacobian;
+  how.rtol = control.rtol > 0 ? control.rtol : 1e-5;
+  how.atol = control.atol > 0 ? control.atol : 1e-7;
+  how.restart_steps =
+      control.restart_steps > 0 ? control.restart_steps : default_restart_steps(s.mesh);
+  if (s.dt > 0.0) {
+    how.stepper = common::Stepper::ExplicitFixed;
+    how.dt = s.dt;
+    how.max_steps = 1000000;
+  }
+  return how;
 }
 
-// Integrator failures are outcomes (diverged), reported in summary.json, not on stderr.
-void keep_message(int, const char*, const char*, char* msg, void* data) {
-  *static_cast<std::string*>(data) = msg;
-}
-
-int jacobian_callback(sunrealtype, N_Vector y, N_Vector, SUNMatrix jac, void* data, N_Vector,
-                      N_Vector, N_Vector) {
-  auto* model = static_cast<Model*>(data);
-  model->unpack(N_VGetArrayPointer(y));
-  if (!state_valid(*model)) return 1;
-  Eigen::MatrixXd j;
-  model->jacobian(N_VGetArrayPointer(y), j);
-  if (!j.allFinite()) return 1;
-  std::copy(j.data(), j.data() + j.size(), SUNDenseMatrix_Data(jac));  // both column-major
-  return 0;
+// Profile, metrics and shape datasets of the final state of a run that did not diverge.
+void final_shape(const Model& model, const Velocities& vel, common::RunResult& res) {
+  res.profile = profile_of(model);
+  res.metrics = common::profile_metrics(res.profile);
+  res.velocity = vel.centroid;
+  res.pressure_drop = vel.pressure_drop;
+  res.area = res.history.area.back();
+  res.volume = res.history.volume.back();
+  const Meridian& mer = model.meridian();
+  const std::size_t nn = mer.nodes();
+  std::vector<double> zr(2 * nn), tau(2 * nn);
+  for (std::size_t i = 0; i < nn; ++i) {
+    zr[2 * i] = mer.z()[i], zr[2 * i + 1] = mer.r()[i];
+    tau[2 * i] = mer.tau1[i], tau[2 * i + 1] = mer.tau2[i];
+  }
+  res.shape.push_back({"shape/meridian_z_r", {nn, 2}, zr});
+  res.shape.push_back({"shape/tensions", {nn, 2}, tau});
 }
 
 }  // namespace
 
-common::RunResult run(const common::Scene& s, const RunControl& control) {
-  using clock = std::chrono::steady_clock;
-  const auto start = clock::now();
+common::RunResult run(const common::Scene& s, const RunControl& control,
+                      const common::Checkpoint* from) {
+  const auto start = std::chrono::steady_clock::now();
   Model model(model_options(s));
-  const int n = model.state_size();
-  Sundials sun(n);
-  {
-    const std::vector<double> y0 = model.initial_state();
-    std::copy(y0.begin(), y0.end(), N_VGetArrayPointer(sun.y));
-  }
-  const bool fixed = s.dt > 0.0;
-  std::string solver_message;
-  if (fixed) {
-    sun.erk = ERKStepCreate(rhs_callback, 0.0, sun.y, sun.ctx);
-    ERKStepSetUserData(sun.erk, &model);
-    ERKStepSetFixedStep(sun.erk, s.dt);
-    ERKStepSetMaxNumSteps(sun.erk, 1000000);
-    ERKStepSetErrHandlerFn(sun.erk, keep_message, &solver_message);
-  } else {
-    sun.cvode = CVodeCreate(CV_BDF, sun.ctx);
-    CVodeInit(sun.cvode, rhs_callback, 0.0, sun.y);
-    CVodeSStolerances(sun.cvode, control.rtol, control.atol);
-    CVodeSetUserData(sun.cvode, &model);
-    CVodeSetMaxNumSteps(sun.cvode, 200000);
-    CVodeSetErrHandlerFn(sun.cvode, keep_message, &solver_message);
-    sun.a = SUNDenseMatrix(n, n, sun.ctx);
-    sun.ls = SUNLinSol_Dense(sun.y, sun.a, sun.ctx);
-    CVodeSetLinearSolver(sun.cvode, sun.ls, sun.a);
-    // The stiff part of the Jacobian costs about one right-hand side; finite differences
-    // of the whole right-hand side would cost state_size() of them.
-    if (control.model_jacobian) CVodeSetJacFn(sun.cvode, jacobian_callback);
-  }
+  AxisymDynamics dyn(model);
+  common::RunControl c = control;
+  c.criteria.steady_area_tol = s.steady_tol;  // the scene decides; RunControl holds the rest
+  if (c.criteria.max_length > 1e8) c.criteria.max_length = 8.0 * model.options().a + 4.0;
+  c.snapshot_interval = 0.0;
+  if (s.quiet) c.progress = nullptr;
 
   common::RunResult res;
   res.scene = s;
@@ -157,113 +166,14 @@ common::RunResult run(const common::Scene& s, const RunControl& control) {
   res.capsule_nodes = model.meridian().nodes();
   res.capsule_elements = model.meridian().elements();
   res.wall_nodes = model.boundary().size();
-
-  common::OutcomeCriteria crit = control.criteria;
-  crit.steady_area_tol = s.steady_tol;  // the scene decides; RunControl holds the rest
-  if (crit.max_length > 1e8) crit.max_length = 8.0 * model.options().a + 4.0;
-  common::OutcomeDetector detector(crit);
-  const bool entrance = model.options().scene == SceneKind::Entrance;
-  std::optional<common::Outcome> outcome;
-  double t = 0.0;
-  auto last_report = start;
-  Velocities vel;
-
-  auto sample = [&](bool feed) {
-    model.unpack(N_VGetArrayPointer(sun.y));
-    const bool valid = state_valid(model);
-    const Meridian& mer = model.meridian();
-    double area = NAN, volume = NAN, length = NAN, axial = NAN;
-    if (valid) {
-      vel = model.velocities();
-      area = mer.area() / model.initial_area();
-      volume = mer.volume() / model.initial_volume();
-      const auto [lo, hi] = std::minmax_element(mer.z().begin(), mer.z().end());
-      length = *hi - *lo;
-      axial = mer.z().front() - mer.z().back();
-    }
-    const bool finite = valid && std::isfinite(area) && std::isfinite(vel.centroid);
-    // Only finite samples enter the history, so no output ever holds a NaN.
-    if (!finite) return std::optional<common::Outcome>(common::Outcome::Diverged);
-    common::History& h = res.history;
-    h.t.push_back(t), h.area.push_back(area), h.volume.push_back(volume);
-    h.length.push_back(length), h.axial_length.push_back(axial);
-    h.velocity.push_back(vel.centroid), h.pressure_drop.push_back(vel.pressure_drop);
-    if (!feed) return std::optional<common::Outcome>();
-    detector.add({t, area, volume, length, true});
-    return detector.check();
-  };
-
-  // The entrance scene is steady only once the capsule is wholly inside the tube.
-  auto in_tube = [&]() { return !entrance || model.meridian().z().back() > 1.0; };
-  outcome = sample(in_tube());
-  while (!outcome && t < s.t_end - 1e-12) {
-    const double tout = std::min(s.t_end, t + control.sample_interval);
-    int flag;
-    if (fixed)
-      flag = ERKStepEvolve(sun.erk, tout, sun.y, &t, ARK_NORMAL);
-    else
-      flag = CVode(sun.cvode, tout, sun.y, &t, CV_NORMAL);
-    if (flag < 0) {
-      outcome = common::Outcome::Diverged;
-      res.note = "integrator failed (flag " + std::to_string(flag) + "): " + solver_message;
-      break;
-    }
-    outcome = sample(in_tube());
-    if (control.progress && !s.quiet && clock::now() - last_report > std::chrono::seconds(2)) {
-      last_report = clock::now();
-      long steps = 0;
-      if (fixed)
-        ERKStepGetNumSteps(sun.erk, &steps);
-      else
-        CVodeGetNumSteps(sun.cvode, &steps);
-      char line[200];
-      std::snprintf(line, sizeof line,
-                    "axisym: t = %.2f / %.0f, area change %+.2e, L = %.4f, %ld steps, %ld rhs", t,
-                    s.t_end, res.history.area.empty() ? 0.0 : res.history.area.back() - 1.0,
-                    res.history.length.empty() ? 0.0 : res.history.length.back(), steps,
-                    model.rhs_evaluations());
-      control.progress(line);
-    }
-  }
-  res.outcome = outcome.value_or(common::Outcome::TimeLimit);
-  res.time = t;
-  res.state.assign(N_VGetArrayPointer(sun.y), N_VGetArrayPointer(sun.y) + model.state_size());
-  if (fixed) {
-    long ns = 0, nfe = 0;
-    ERKStepGetNumSteps(sun.erk, &ns);
-    ERKStepGetNumRhsEvals(sun.erk, &nfe);
-    res.steps = ns;
-  } else {
-    long ns = 0;
-    CVodeGetNumSteps(sun.cvode, &ns);
-    res.steps = ns;
-  }
-  res.rhs_evaluations = model.rhs_evaluations();
-
-  // Final state: on divergence keep the last finite shape out of the outputs.
-  const common::History& h = res.history;
-  if (res.outcome != common::Outcome::Diverged) {
-    res.profile = profile_of(model);
-    res.metrics = common::profile_metrics(res.profile);
-    res.velocity = vel.centroid;
-    res.pressure_drop = vel.pressure_drop;
-    res.area = h.area.back();
-    res.volume = h.volume.back();
-    const Meridian& mer = model.meridian();
-    const std::size_t nn = mer.nodes();
-    std::vector<double> zr(2 * nn), tau(2 * nn);
-    for (std::size_t i = 0; i < nn; ++i) {
-      zr[2 * i] = mer.z()[i], zr[2 * i + 1] = mer.r()[i];
-      tau[2 * i] = mer.tau1[i], tau[2 * i + 1] = mer.tau2[i];
-    }
-    res.shape.push_back({"shape/meridian_z_r", {nn, 2}, zr});
-    res.shape.push_back({"shape/tensions", {nn, 2}, tau});
-  } else {
-    res.velocity = res.pressure_drop = res.area = res.volume = NAN;
-    res.metrics.length = res.metrics.axial_length = NAN;
-    res.metrics.tau1_max = res.metrics.tau2_min = res.metrics.apparent_size_ratio = NAN;
-  }
-  res.wall_seconds = std::chrono::duration<double>(clock::now() - start).count();
+  common::DriverResult d =
+      common::drive(dyn, integration(s, control), c, common::scene_to_json(s), from);
+  common::fill_from_driver(res, std::move(d));
+  // On divergence the last finite shape stays out of the outputs.
+  if (res.outcome != common::Outcome::Diverged) final_shape(model, dyn.last_velocities(), res);
+  res.wall_seconds =
+      (from ? from->wall_seconds : 0.0) +
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return res;
 }
 

@@ -14,6 +14,7 @@
 #include <cstring>
 #include <functional>
 #include <numeric>
+#include <sstream>
 #include <stdexcept>
 
 #include <H5Cpp.h>
@@ -224,6 +225,37 @@ std::string check_output_dir(const fs::path& dir) {
     return "cannot create " + dir.string() + ": " + parent.string() + " is not a folder";
   const std::string reason = probe(parent);
   return reason.empty() ? "" : "cannot create " + dir.string() + ": " + reason;
+}
+
+std::string xdmf_p2_surfaces(const std::string& h5_name, int nodes, int elements,
+                             const std::vector<std::pair<double, std::string>>& grids) {
+  std::ostringstream x;
+  x.precision(10);
+  x << "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"2.0\">\n <Domain>\n"
+    << "  <Grid Name=\"capsule\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
+  for (std::size_t k = 0; k < grids.size(); ++k) {
+    const auto& [time, group] = grids[k];
+    auto item = [&](const char* name, int cols) {
+      std::ostringstream d;
+      d << "<DataItem Dimensions=\"" << nodes << " " << cols
+        << "\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" << h5_name << ":/" << group
+        << "/" << name << "</DataItem>";
+      return d.str();
+    };
+    x << "   <Grid Name=\"t" << k << "\">\n    <Time Value=\"" << time << "\"/>\n"
+      << "    <Topology TopologyType=\"Triangle_6\" NumberOfElements=\"" << elements << "\">\n"
+      << "     <DataItem Dimensions=\"" << elements << " 6\" NumberType=\"Int\" Precision=\"8\" "
+      << "Format=\"HDF\">" << h5_name << ":/triangles</DataItem>\n"
+      << "    </Topology>\n    <Geometry GeometryType=\"XYZ\">\n     " << item("nodes", 3)
+      << "\n    </Geometry>\n";
+    for (const char* name : {"velocity", "load"})
+      x << "    <Attribute Name=\"" << name << "\" AttributeType=\"Vector\" Center=\"Node\">\n     "
+        << item(name, 3) << "\n    </Attribute>\n";
+    x << "    <Attribute Name=\"tension\" AttributeType=\"Tensor\" Center=\"Node\">\n     "
+      << item("tension", 9) << "\n    </Attribute>\n   </Grid>\n";
+  }
+  x << "  </Grid>\n </Domain>\n</Xdmf>\n";
+  return x.str();
 }
 
 }  // namespace capsule::common

@@ -40,6 +40,13 @@ struct H5Contents {
 /// Throws std::runtime_error naming the file and what is missing.
 H5Contents read_h5(const std::filesystem::path& path, const std::vector<std::string>& names);
 
+/// XDMF 2 description (for ParaView) of P2 surfaces stored in the HDF5 file `h5_name`: a
+/// temporal collection with one grid per (time, group); connectivity in /triangles
+/// (elements x 6), node datasets group/nodes, group/velocity, group/load (3 columns) and
+/// group/tension (9 columns, a tensor).
+std::string xdmf_p2_surfaces(const std::string& h5_name, int nodes, int elements,
+                             const std::vector<std::pair<double, std::string>>& grids);
+
 /// Checks that `dir` exists or can be created and is writable, without leaving anything
 /// behind if it did not exist. Returns an empty string when fine, else the reason.
 std::string check_output_dir(const std::filesystem::path& dir);

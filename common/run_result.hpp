@@ -16,6 +16,15 @@ namespace capsule::common {
 
 struct History {
   std::vector<double> t, area, volume, length, axial_length, velocity, pressure_drop;
+  /// Column names in history.csv, result.h5 and checkpoint.h5, in the order of columns().
+  static constexpr std::array<const char*, 7> names = {
+      "t", "area", "volume", "length", "axial_length", "velocity", "extra_pressure_drop"};
+  std::array<std::vector<double>*, 7> columns() {
+    return {&t, &area, &volume, &length, &axial_length, &velocity, &pressure_drop};
+  }
+  std::array<const std::vector<double>*, 7> columns() const {
+    return {&t, &area, &volume, &length, &axial_length, &velocity, &pressure_drop};
+  }
   void clear() { *this = History{}; }
 };
 

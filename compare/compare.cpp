@@ -75,7 +75,7 @@ int compare_command(const common::Scene& base, const fs::path& out) {
   say("3D model, level " + std::to_string(s3.mesh) + ", " + std::to_string(s3.threads) +
       " threads (minutes at level 2) ...");
   threed::RunControl c3;
-  c3.checkpoint_dir = out / "threed";
+  c3.folder = out / "threed";
   if (!base.quiet) {
     s3.quiet = false;
     c3.progress = [](const std::string& line) { std::fprintf(stderr, "  %s\n", line.c_str()); };

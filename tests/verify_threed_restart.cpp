@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -61,6 +62,14 @@ TEST(ThreeDRestart, KilledAndResumedRunEqualsUninterruptedRun) {
   EXPECT_EQ(capsule_status(args + b.string() + " --kill-after-checkpoints 2"), 137);
   ASSERT_TRUE(fs::exists(b / "checkpoint.h5"));
   EXPECT_FALSE(fs::exists(b / "summary.json"));
+  // The killed run leaves its history (a line per sample) and where it stood.
+  const std::string history = slurp(b / "history.csv");
+  EXPECT_EQ(history.rfind("t,area,volume,length,axial_length,velocity,extra_pressure_drop\n", 0),
+            0u);
+  EXPECT_GE(std::count(history.begin(), history.end(), '\n'), 3);
+  const nlohmann::json status = nlohmann::json::parse(slurp(b / "status.json"));
+  EXPECT_EQ(status["state"], "running");
+  EXPECT_EQ(status["checkpoints"], 2);
 
   // Only --quiet may come with --resume: the case is the checkpoint's.
   EXPECT_EQ(capsule_status("run --resume " + b.string() + " --ca 0.1"), 2);

@@ -1,4 +1,2 @@
 add_library(capsule_threed mesh.cpp membrane.cpp single_layer.cpp model.cpp cuts.cpp run.cpp wall.cpp)
-target_link_libraries(capsule_threed PUBLIC capsule_common OpenMP::OpenMP_CXX
-  PRIVATE SUNDIALS::arkode SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunmatrixdense
-  SUNDIALS::sunlinsoldense)
+target_link_libraries(capsule_threed PUBLIC capsule_common OpenMP::OpenMP_CXX)

@@ -1,0 +1,109 @@
+#pragma once
+// The one run driver of both models (DESIGN section 12, STYLE rule 13): the integrator owns
+// the loop, a model hands it functions. The driver owns SUNDIALS (CVODE BDF with a model
+// Jacobian, or ARKODE explicit RK, adaptive or at a fixed step), sampling, the outcome
+// detector of section 8, progress lines, divergence handling, the history, the run folder's
+// live files (history.csv appended at every sample, status.json) and the deterministic
+// restart/checkpoint scheme.
+//
+// Checkpoints and exact resume: the integrator is restarted (ReInit from the interpolated
+// state at a sample time, with the step it would have taken next) at the first sample after
+// every `restart_steps` internal steps. A restart depends only on the trajectory, never on
+// the wall clock, so a run resumed from the checkpoint written at a restart repeats the
+// uninterrupted run bit for bit (at the same thread count).
+
+#include <filesystem>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "common/checkpoint.hpp"
+#include "common/outcome.hpp"
+#include "common/run_result.hpp"
+
+namespace capsule::common {
+
+/// One sample of a state: a row of history.csv. pressure_drop is NaN where there is no pore.
+struct SampleValues {
+  double area, volume, length, axial_length, velocity, pressure_drop;
+};
+
+/// What a model hands the driver. The state is a flat vector of state_size() doubles.
+class Dynamics {
+ public:
+  virtual ~Dynamics() = default;
+  virtual int state_size() const = 0;
+  virtual std::vector<double> initial_state() const = 0;
+  /// dy/dt. False for a state outside the fluid or a non-finite result: a recoverable
+  /// failure (an adaptive integrator retries a smaller step; a fixed step diverges).
+  virtual bool rhs(const double* y, double* ydot) = 0;
+  /// d(dy/dt)/dy, column-major state_size()^2, into jac; false as for rhs.
+  virtual bool jacobian(const double* y, double* jac) = 0;
+  /// The sample of state y, or nullopt when it is not admissible (the run has diverged).
+  virtual std::optional<SampleValues> sample(const double* y) = 0;
+  /// Whether the state of the last sample may count for the outcome (entrance: only once the
+  /// capsule is inside the tube).
+  virtual bool counts_for_outcome() const { return true; }
+  virtual long rhs_evaluations() const = 0;
+};
+
+enum class Stepper { Bdf, ExplicitAdaptive, ExplicitFixed };
+enum class LinearSolver { SundialsDense, EigenLu };
+
+/// How to integrate: set by the model's run function from the scene.
+struct Integration {
+  std::string label;  // "axisym" or "3d": progress lines
+  Stepper stepper = Stepper::Bdf;
+  LinearSolver linear_solver = LinearSolver::SundialsDense;
+  bool model_jacobian = true;  // BDF: the model's Jacobian, else difference quotients
+  double dt = 0.0;             // ExplicitFixed
+  double rtol = 1e-5, atol = 1e-7;
+  long max_steps = 200000;
+  double t_end = 40.0;
+  int restart_steps = 0;  // internal steps between restarts; 0 = never
+};
+
+/// What the caller of a model's run decides; the same for both models.
+struct RunControl {
+  double sample_interval = 0.1;   // history and outcome checks, in ell / V
+  double rtol = 0.0, atol = 0.0;  // 0 = the model's default
+  bool implicit = true;           // adaptive steps: BDF (true) or explicit RK
+  bool model_jacobian = true;     // axisym: false = CVODE's difference quotients
+  OutcomeCriteria criteria;
+  /// Called with a progress line about every 2 s of wall time.
+  std::function<void(const std::string&)> progress;
+  /// The run folder: history.csv, status.json and checkpoint.h5 appear here while the run
+  /// goes on (summary.json and the results are written by write_run). Empty: no files.
+  std::filesystem::path folder;
+  /// Internal steps between integrator restarts (and checkpoints); 0 = the model's default.
+  int restart_steps = 0;
+  /// Testing aid: the process kills itself (SIGKILL) after writing this many checkpoints.
+  int kill_after_checkpoints = 0;
+  /// Simulated time between the state snapshots kept for result.h5 (0: none).
+  double snapshot_interval = 0.0;
+};
+
+/// What the driver hands back to the model, which turns the final state into results.
+struct DriverResult {
+  Outcome outcome = Outcome::TimeLimit;
+  double time = 0;
+  long steps = 0, rhs_evaluations = 0;
+  double wall_seconds = 0;
+  int checkpoints = 0;
+  History history;
+  std::vector<double> state;  // the final state (the last one reached, even if diverged)
+  std::vector<Snapshot> snapshots;
+  std::string note;  // why the integrator gave up, if it did
+};
+
+/// Runs `m` from its initial state (or from checkpoint `from`) to its outcome. `scene_json`
+/// is stored in every checkpoint, so that a resumed run knows its case.
+DriverResult drive(Dynamics& m, const Integration& how, const RunControl& control,
+                   const std::string& scene_json, const Checkpoint* from = nullptr);
+
+/// The state fields of a RunResult that the driver decides (outcome, time, counters,
+/// history, final state, note); NaN metrics for a diverged run.
+void fill_from_driver(RunResult& r, DriverResult&& d);
+
+}  // namespace capsule::common

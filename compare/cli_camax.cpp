@@ -1,0 +1,67 @@
+// capsule camax: brackets Ca_max by bisection on run outcomes (DESIGN section 8), and with
+// --continuation (axisym) finds it as the fold of the steady branch.
+//
+// Sample run:
+//   capsule camax --size-ratio 1.1 --tol 0.02 --continuation --out runs/camax
+
+#include "compare/cli.hpp"
+#include "compare/commands.hpp"
+
+namespace capsule::compare {
+
+namespace {
+
+class CamaxCommand final : public Subcommand {
+ public:
+  explicit CamaxCommand(CLI::App& parent) {
+    app = parent.add_subcommand("camax", "bracket Ca_max by bisection on the outcome");
+    add_scene_options(app, raw_);
+    app->add_option("--tol", tol_, "relative width of the final bracket, in (0, 0.5)")
+        ->capture_default_str();
+    app->add_option("--bracket", bracket_,
+                    "first two probes LO,HI with 0 < LO < HI <= 10 (default: --ca and 1.5 x "
+                    "--ca); runs already in OUT/probes count first");
+    app->add_flag("--continuation", continuation_,
+                  "axisym: also locate Ca_max as the fold of the steady branch (Newton, "
+                  "pseudo-arclength; about 1 min at level 3)");
+  }
+
+  int execute() override {
+    common::Scene s;
+    if (const auto err = to_scene(raw_, s)) return input_error("camax", err->message());
+    const auto t = common::parse_double(tol_);
+    if (!t || *t <= 0.0 || *t >= 0.5)
+      return input_error("camax",
+                         "--tol: " + tol_ + " is not allowed; allowed: a number in (0, 0.5)");
+    CamaxOptions o;
+    o.tol = *t;
+    o.continuation = continuation_;
+    if (app->count("--bracket") > 0) {
+      const auto comma = bracket_.find(',');
+      const auto a = common::parse_double(bracket_.substr(0, comma));
+      const auto b = comma == std::string::npos ? std::nullopt
+                                                : common::parse_double(bracket_.substr(comma + 1));
+      if (!a || !b || *a <= 0.0 || *b <= *a || *b > 10.0)
+        return input_error("camax", "--bracket: " + bracket_ +
+                                        " is not allowed; allowed: LO,HI with 0 < LO < HI <= 10");
+      o.first_pair = {{*a, *b}};
+    }
+    const std::filesystem::path out =
+        s.out.empty() ? default_out("camax", s) : std::filesystem::path(s.out);
+    if (const std::string e = out_problem(out); !e.empty()) return input_error("camax", e);
+    return camax_command(s, o, out);
+  }
+
+ private:
+  RawScene raw_;
+  std::string tol_ = "0.02", bracket_;
+  bool continuation_ = false;
+};
+
+}  // namespace
+
+std::unique_ptr<Subcommand> add_camax(CLI::App& parent) {
+  return std::make_unique<CamaxCommand>(parent);
+}
+
+}  // namespace capsule::compare

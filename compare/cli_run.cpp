@@ -1,0 +1,145 @@
+// capsule run: one case to its outcome (DESIGN section 9), from options, a case file
+// (--case FILE.toml, options override it) or a checkpoint (--resume DIR).
+//
+// Sample runs:
+//   capsule run --size-ratio 1.1 --ca 0.05 --out runs/reference
+//   capsule run --model 3d --mesh 2 --threads 2 --out runs/ref3d
+//   capsule run --case runs/reference/case.toml --out runs/again
+//   capsule run --resume runs/ref3d
+
+#include <cstdio>
+#include <set>
+
+#include "axisym/run.hpp"
+#include "common/checkpoint.hpp"
+#include "common/io.hpp"
+#include "compare/case_file.hpp"
+#include "compare/cli.hpp"
+#include "compare/commands.hpp"
+#include "threed/run.hpp"
+
+namespace capsule::compare {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+class RunCommand final : public Subcommand {
+ public:
+  explicit RunCommand(CLI::App& parent) {
+    app = parent.add_subcommand("run", "run one case to its outcome");
+    add_scene_options(app, raw_);
+    app->add_option("--case", case_file_,
+                    "TOML case file: every option above as a key (size_ratio = 1.1, model = "
+                    "\"3d\", ...); options given here override it");
+    app->add_option("--resume", resume_,
+                    "continue a killed run from the checkpoint in its folder; the case is "
+                    "the checkpoint's (only --quiet may be given with it)");
+    // Testing aids of the checkpoint contract (not in --help): see common::RunControl.
+    app->add_option("--restart-steps", restart_steps_)->group("");
+    app->add_option("--kill-after-checkpoints", kill_after_)->group("");
+  }
+
+  int execute() override {
+    if (app->count("--resume") > 0) return resume();
+    common::Scene s;
+    if (const auto err = case_scene(s)) return input_error("run", *err);
+    return run(s, nullptr);
+  }
+
+ private:
+  // The scene of the options, on top of the case file when one is given.
+  std::optional<std::string> case_scene(common::Scene& s) {
+    RawScene merged = raw_;
+    std::set<std::string> from_file;
+    if (app->count("--case") > 0) {
+      RawScene file;
+      if (const auto err = read_case_file(case_file_, file, from_file)) return err;
+      for (const SceneField& f : scene_fields())
+        if (app->count(f.flag) == 0)
+          merged.values[f.key] = file.values[f.key];
+        else
+          from_file.erase(f.key);
+      if (app->count("--out") == 0) merged.out = file.out;
+      if (app->count("--quiet") == 0) merged.quiet = file.quiet;
+    }
+    const auto err = to_scene(merged, s);
+    if (!err) return std::nullopt;
+    for (const SceneField& f : scene_fields())
+      if (err->parameter == f.flag && from_file.count(f.key))
+        return "--case " + case_file_ + ": key " + f.key + ": " + err->value +
+               " is not allowed; allowed: " + err->allowed;
+    return err->message();
+  }
+
+  int resume() {
+    for (const CLI::Option* o : app->get_options())
+      if (o->count() > 0 && o->get_name() != "--resume" && o->get_name() != "--quiet")
+        return input_error("run", o->get_name() +
+                                      ": is not allowed with --resume; allowed: --quiet (the "
+                                      "case is the checkpoint's)");
+    const common::CheckpointCase c = common::read_checkpoint_case(resume_);
+    std::optional<common::Scene> scene;
+    std::string problem = c.problem;
+    if (c.scene_json) {
+      scene = common::scene_from_json(*c.scene_json);
+      if (!scene || common::validate(*scene))
+        scene.reset(), problem = "checkpoint.h5 holds no valid scene";
+    }
+    if (!scene)
+      return input_error("run", "--resume: " + resume_ +
+                                    " is not allowed; allowed: a run folder with a "
+                                    "checkpoint (" +
+                                    problem + ")");
+    scene->out = resume_;
+    scene->quiet = raw_.quiet;
+    const common::Checkpoint cp = common::read_checkpoint(resume_);
+    return run(*scene, &cp);
+  }
+
+  int run(common::Scene s, const common::Checkpoint* from) {
+    const std::string reason = resolve_model(s);
+    if (s.model == "3d" && s.scene == "entrance")
+      return input_error("run",
+                         "--scene: entrance is not allowed with --model 3d; "
+                         "allowed: pore, shear, extension");
+    const fs::path out = s.out.empty() ? default_out("run", s) : fs::path(s.out);
+    if (const std::string e = out_problem(out); !e.empty()) return input_error("run", e);
+    fs::create_directories(out);
+    common::write_text_atomic(out / "case.toml",
+                              case_toml(s, reason.empty() ? "" : "model: " + reason));
+    common::RunControl control;
+    if (!s.quiet)
+      control.progress = [](const std::string& line) {
+        std::fprintf(stderr, "%s\n", line.c_str());
+      };
+    control.folder = out;
+    control.restart_steps = restart_steps_;
+    control.kill_after_checkpoints = kill_after_;
+    common::RunResult r =
+        s.model == "3d" ? threed::run(s, control, from) : axisym::run(s, control, from);
+    r.model_reason = reason;
+    common::write_run(r, out);
+    // The run is complete: its checkpoint would only let a user redo the end of it.
+    fs::remove(out / "checkpoint.h5");
+    std::printf(
+        "%s at t = %.3g after %ld steps, %ld rhs, %.1f s: L = %.4f, L_a = %.4f, v = %.4f, "
+        "volume = %.5f\nwrote %s\n",
+        std::string(common::outcome_name(r.outcome)).c_str(), r.time, r.steps, r.rhs_evaluations,
+        r.wall_seconds, r.metrics.length, r.metrics.axial_length, r.velocity, r.volume,
+        out.string().c_str());
+    return 0;
+  }
+
+  RawScene raw_;
+  std::string case_file_, resume_;
+  int restart_steps_ = 0, kill_after_ = 0;
+};
+
+}  // namespace
+
+std::unique_ptr<Subcommand> add_run(CLI::App& parent) {
+  return std::make_unique<RunCommand>(parent);
+}
+
+}  // namespace capsule::compare

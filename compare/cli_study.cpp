@@ -1,0 +1,49 @@
+// capsule study NAME: where the methods fail, measured (stability of an explicit step,
+// eq. 2.17; the thin-film limit; the 3D hoop-tension folds).
+//
+// Sample run:
+//   capsule study stability --quick --out runs/stability
+
+#include "compare/cli.hpp"
+#include "compare/commands.hpp"
+
+namespace capsule::compare {
+
+namespace {
+
+class StudyCommand final : public Subcommand {
+ public:
+  explicit StudyCommand(CLI::App& parent) {
+    app = parent.add_subcommand(
+        "study", "where the methods fail: stability (eq. 2.17), film (thin-film limit), folds");
+    app->add_option("NAME", name_, "stability | film | folds")->required();
+    app->add_flag("--quick", quick_, "coarse meshes only (minutes, not an hour)");
+    app->add_option("--out", out_, "output folder (default runs/<timestamp>-study-NAME)");
+  }
+
+  int execute() override {
+    if (name_ != "stability" && name_ != "film" && name_ != "folds")
+      return input_error("study",
+                         "NAME: " + name_ + " is not allowed; allowed: stability, film, folds");
+    std::filesystem::path out = out_;
+    if (out.empty()) {
+      common::Scene s;
+      s.model = "both", s.scene = name_;
+      out = default_out("study", s);
+    }
+    if (const std::string e = out_problem(out); !e.empty()) return input_error("study", e);
+    return study_command(name_, quick_, out);
+  }
+
+ private:
+  std::string name_, out_;
+  bool quick_ = false;
+};
+
+}  // namespace
+
+std::unique_ptr<Subcommand> add_study(CLI::App& parent) {
+  return std::make_unique<StudyCommand>(parent);
+}
+
+}  // namespace capsule::compare

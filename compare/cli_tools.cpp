@@ -1,0 +1,61 @@
+// capsule plot DIR (redraw the figures of a run or compare folder) and capsule bench (the
+// performance table of DESIGN section 11).
+//
+// Sample runs:
+//   capsule plot runs/reference
+//   capsule bench --quick
+
+#include "compare/cli.hpp"
+#include "compare/commands.hpp"
+
+namespace capsule::compare {
+
+namespace {
+
+class PlotCommand final : public Subcommand {
+ public:
+  explicit PlotCommand(CLI::App& parent) {
+    app = parent.add_subcommand("plot", "redraw the figures of a run or compare folder");
+    app->add_option("DIR", dir_, "a run folder (summary.json) or a compare folder")->required();
+  }
+  int execute() override {
+    std::error_code ec;
+    const std::filesystem::path d(dir_);
+    if (!std::filesystem::exists(d / "summary.json", ec) &&
+        !std::filesystem::exists(d / "comparison.json", ec))
+      return input_error("plot", "DIR: " + dir_ +
+                                     " is not allowed; allowed: a folder with summary.json or "
+                                     "comparison.json");
+    return plot_command(d);
+  }
+
+ private:
+  std::string dir_;
+};
+
+class BenchCommand final : public Subcommand {
+ public:
+  explicit BenchCommand(CLI::App& parent) {
+    app = parent.add_subcommand("bench", "print the performance table");
+    app->add_flag("--quick", quick_, "fewer repetitions");
+    app->add_option("--part", part_, "all | stokeslet")
+        ->check(CLI::IsMember({"all", "stokeslet"}))
+        ->capture_default_str();
+  }
+  int execute() override { return bench_command(quick_, part_); }
+
+ private:
+  bool quick_ = false;
+  std::string part_ = "all";
+};
+
+}  // namespace
+
+std::unique_ptr<Subcommand> add_plot(CLI::App& parent) {
+  return std::make_unique<PlotCommand>(parent);
+}
+std::unique_ptr<Subcommand> add_bench(CLI::App& parent) {
+  return std::make_unique<BenchCommand>(parent);
+}
+
+}  // namespace capsule::compare
