@@ -6,7 +6,9 @@ function(capsule_test name label)
   target_link_libraries(${name} PRIVATE capsule_compare GTest::gtest_main
     nlohmann_json::nlohmann_json)
   add_dependencies(${name} capsule)  # CLI tests run the program
-  target_compile_definitions(${name} PRIVATE CAPSULE_BINARY="$<TARGET_FILE:capsule>")
+  # data/ is read in place (not copied) so that an edited reference table needs no rebuild.
+  target_compile_definitions(${name} PRIVATE CAPSULE_BINARY="$<TARGET_FILE:capsule>"
+    CAPSULE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
   gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
 endfunction()
 

@@ -8,9 +8,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <map>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -21,19 +19,9 @@ namespace capsule::testing {
 using Table = std::map<std::string, std::vector<double>>;
 
 inline Table read_table(const std::filesystem::path& csv) {
-  std::ifstream in(csv);
-  std::string line;
-  std::getline(in, line);
-  std::vector<std::string> names;
-  std::stringstream h(line);
-  for (std::string n; std::getline(h, n, ',');) names.push_back(n);
+  const CsvTable c(csv);
   Table t;
-  while (std::getline(in, line)) {
-    std::stringstream ss(line);
-    std::size_t k = 0;
-    for (std::string v; std::getline(ss, v, ',') && k < names.size(); ++k)
-      t[names[k]].push_back(std::stod(v));
-  }
+  for (const std::string& name : c.header()) t[name] = c.column(name);
   return t;
 }
 

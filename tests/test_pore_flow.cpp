@@ -10,6 +10,7 @@
 
 #include "common/pore_flow.hpp"
 #include "common/quadrature.hpp"
+#include "support.hpp"
 
 namespace capsule::common {
 namespace {
@@ -47,9 +48,11 @@ TEST(PoreFlow, SquareDuctMatchesBruteForceSeries) {
 }
 
 TEST(PoreFlow, SquareDuctCentreVelocity) {
-  // u_max / V = 2.09626 (DESIGN section 10); the series gives 2.0962560147.
-  EXPECT_NEAR(square_duct_axial(0.0, 0.0), 2.09626, 5e-6);
-  EXPECT_NEAR(square_duct_axial(0.0, 0.0), 2.0962560147, 1e-9);
+  // u_max / V of eq. (4.1) summed to 30 digits (data/square_duct.csv, stored to 13
+  // decimals); the production series is truncated, 1e-12 allows for its tail.
+  const capsule::testing::CsvTable t = capsule::testing::read_reference_table("square_duct.csv");
+  ASSERT_EQ(t.text("quantity", 0), "u_max_over_v");
+  EXPECT_NEAR(square_duct_axial(0.0, 0.0), t.number("value", 0), 1e-12);
 }
 
 TEST(PoreFlow, SquareDuctNoSlipOnWalls) {

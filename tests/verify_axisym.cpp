@@ -10,8 +10,11 @@
 #include "axisym/model.hpp"
 #include "axisym/run.hpp"
 #include "common/quadrature.hpp"
+#include "support.hpp"
 
 using namespace capsule;
+using capsule::testing::CsvTable;
+using capsule::testing::read_reference_table;
 using std::numbers::pi;
 
 namespace {
@@ -26,14 +29,19 @@ common::Scene reference_case(int mesh) {
 }  // namespace
 
 TEST(AxisymReference, CompressionZoneOfFigure6) {
-  // Section 3.1: theta/pi in [0.35, 0.8], z in [-1.16, 0.43] for a/R = 1.1, Ca = 0.05.
-  const common::RunResult r = axisym::run(reference_case(3));
+  // Section 3.1 (data/fig6_compression_zone.csv): the zone where tau2 < 0 in theta/pi and
+  // in z. The paper gives two digits: 0.03 on theta/pi, 0.05 R on z.
+  const CsvTable zone = read_reference_table("fig6_compression_zone.csv");
+  common::Scene s = reference_case(3);
+  ASSERT_EQ(s.size_ratio, zone.number("size_ratio", 0));
+  ASSERT_EQ(s.ca, zone.number("ca", 0));
+  const common::RunResult r = axisym::run(s);
   ASSERT_EQ(r.outcome, common::Outcome::Steady);
   ASSERT_EQ(r.metrics.compression_theta.size(), 1u);
-  EXPECT_NEAR(r.metrics.compression_theta[0].lo, 0.35, 0.03);
-  EXPECT_NEAR(r.metrics.compression_theta[0].hi, 0.80, 0.03);
-  EXPECT_NEAR(r.metrics.compression_z[0].lo, -1.16, 0.05);
-  EXPECT_NEAR(r.metrics.compression_z[0].hi, 0.43, 0.05);
+  EXPECT_NEAR(r.metrics.compression_theta[0].lo, zone.number("theta_over_pi_lo", 0), 0.03);
+  EXPECT_NEAR(r.metrics.compression_theta[0].hi, zone.number("theta_over_pi_hi", 0), 0.03);
+  EXPECT_NEAR(r.metrics.compression_z[0].lo, zone.number("z_lo", 0), 0.05);
+  EXPECT_NEAR(r.metrics.compression_z[0].hi, zone.number("z_hi", 0), 0.05);
   EXPECT_NEAR(r.volume, 1.0, 1e-3);
   // A parachute: the axial length is shorter than the length (section 4.3).
   EXPECT_LT(r.metrics.axial_length, r.metrics.length - 0.1);
@@ -56,20 +64,27 @@ TEST(AxisymReference, EntranceReachesThePoreSteadyState) {
 }
 
 TEST(AxisymReference, NearRigidCapsuleMovesLikeARigidSphere) {
-  // Haberman & Sayre (1958, David Taylor Model Basin Rep. 1143), as quoted by Deen (1987,
-  // AIChE J. 33, 1409): a freely suspended sphere on the tube axis moves at
+  // Haberman & Sayre (1958), as quoted by Deen (1987) (data/haberman_sayre.csv): a freely
+  // suspended sphere on the tube axis moves at
   //   U / U_max = (1 - 2/3 l^2 - 0.20217 l^5) / (1 - 0.75851 l^5),  l = a/R, U_max = 2V.
   // The fit is a reflection expansion truncated at l^5: its own error grows like l^6, so
   // the tolerance is 0.3 % at l = 0.3 and 1.5 % at l = 0.5.
+  const CsvTable hs = read_reference_table("haberman_sayre.csv");
+  auto rigid_sphere_velocity = [&hs](double l) {
+    double num = 0.0, den = 0.0;
+    for (std::size_t i = 0; i < hs.rows(); ++i) {
+      const double p = std::pow(l, hs.number("power", i));
+      num += hs.number("numerator", i) * p, den += hs.number("denominator", i) * p;
+    }
+    return 2.0 * num / den;
+  };
   for (const auto& [lambda, tol] : {std::pair{0.3, 3e-3}, std::pair{0.5, 1.5e-2}}) {
     common::Scene s = reference_case(3);
     s.size_ratio = lambda;
     s.ca = 0.002;
     const common::RunResult r = axisym::run(s);
     ASSERT_EQ(r.outcome, common::Outcome::Steady) << lambda;
-    const double l5 = std::pow(lambda, 5);
-    const double u = 2.0 * (1 - 2.0 / 3.0 * lambda * lambda - 0.20217 * l5) / (1 - 0.75851 * l5);
-    EXPECT_NEAR(r.velocity / u, 1.0, tol) << lambda;
+    EXPECT_NEAR(r.velocity / rigid_sphere_velocity(lambda), 1.0, tol) << lambda;
     EXPECT_NEAR(r.metrics.length / (2 * lambda), 1.0, 5e-3) << "nearly undeformed";
   }
 }

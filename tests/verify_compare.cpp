@@ -18,6 +18,8 @@ namespace fs = std::filesystem;
 using namespace capsule;
 using capsule::compare::read_json;
 using capsule::testing::capsule_status;
+using capsule::testing::CsvTable;
+using capsule::testing::read_reference_table;
 
 namespace {
 
@@ -80,15 +82,17 @@ TEST(CompareReference, AxisymAnd3DAgreeWhereTheMembraneIsNotCompressed) {
   EXPECT_LT(std::sqrt(sum / front.size()), 0.05);
   EXPECT_LT(worst, 0.08);
 
-  // The compression zone: axisymmetric tau2 < 0 over theta/pi in [0.35, 0.80] (fig. 6);
+  // The compression zone: axisymmetric tau2 < 0 over theta/pi in [0.35, 0.80] (fig. 6,
+  // data/fig6_compression_zone.csv; 0.03 for the paper's two digits);
   // the 3D membrane folds there (no bending stiffness), its tau2 oscillates about zero
   // and its shape about the axisymmetric one: the z = 0 cross-section radius has the
   // axisymmetric mean to 0.01 R, and the fold amplitude (RMS 0.034 R at level 2) stays
   // under 0.05 R. The whole yz profile keeps within 0.06 R (0.046 measured).
   ASSERT_EQ(ax.metrics.compression_theta.size(), 1u);
   const common::Interval zone = ax.metrics.compression_theta.front();
-  EXPECT_NEAR(zone.lo, 0.35, 0.03);
-  EXPECT_NEAR(zone.hi, 0.80, 0.03);
+  const CsvTable fig6 = read_reference_table("fig6_compression_zone.csv");
+  EXPECT_NEAR(zone.lo, fig6.number("theta_over_pi_lo", 0), 0.03);
+  EXPECT_NEAR(zone.hi, fig6.number("theta_over_pi_hi", 0), 0.03);
   const common::Profile folded = part(td.profile, zone.lo + 0.05, zone.hi - 0.05);
   double tau2_mean = 0.0;
   for (double t : folded.tau2) tau2_mean += t / folded.size();

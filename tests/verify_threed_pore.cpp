@@ -1,56 +1,99 @@
-// The 3D pore operator against the axisymmetric one on the same instantaneous shape: the
-// pre-deformed spheroid of eq. (2.18) at t = 0 (a/R = 1.1, Ca = 0.05) carries a load, and
-// the centre-of-mass velocity that the two models compute from it (wall traction of
-// eq. 2.15, exit-section term, centroid frame) must agree. (Its extra pressure drop,
-// eq. 2.14, vanishes in both by fore-aft symmetry, so it tests nothing here.) The steady
-// reference case against the axisymmetric model is in verify_compare.cpp.
+// The 3D pore operator against the axisymmetric one on the same instantaneous shape, and the
+// 3D model against the square-pore capsules of the reference paper's section 4.4.
+// - Initial shape: the pre-deformed spheroid of eq. (2.18) (a/R = 1.1, Ca = 0.05) carries a
+//   load, and the centre-of-mass velocity that both models compute from it (wall traction
+//   of eq. 2.15, exit-section term, centroid frame) must agree. Its extra pressure drop,
+//   eq. (2.14), vanishes by fore-aft symmetry, so dP is checked on a second shape.
+// - Bowed shape: the same spheroid with every material point moved axially by z += b r^2
+//   (a parachute-like bowl, the same map applied to the meridian nodes and to the 3D
+//   nodes), which breaks the fore-aft symmetry; dP is then far from zero and both models
+//   must give the same value.
+// The steady reference case against the axisymmetric model is in verify_compare.cpp.
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "axisym/model.hpp"
 #include "axisym/run.hpp"
+#include "support.hpp"
 #include "threed/model.hpp"
 #include "threed/run.hpp"
 
 using namespace capsule;
+using capsule::testing::CsvTable;
+using capsule::testing::read_reference_table;
 
-TEST(ThreeDPore, InitialVelocityAndPressureDropMatchAxisym) {
+namespace {
+
+struct Instant {
+  double centroid, pressure_drop;
+};
+
+// Both models on the eq. (2.18) spheroid moved by z += bow r^2 (axisym level 3, 3D level 1).
+std::pair<Instant, Instant> both_models(double bow) {
   common::Scene s;  // reference case, circular pore
   s.mesh = 3;
   axisym::Model ax(axisym::model_options(s));
-  const std::vector<double> y = ax.initial_state();
+  std::vector<double> y = ax.initial_state();
+  // State z_0, (z_i, r_i) for i = 1..n-1, z_n: the axis nodes (r = 0) do not move.
+  for (std::size_t i = 1; i + 1 < y.size(); i += 2) y[i] += bow * y[i + 1] * y[i + 1];
   ax.unpack(y.data());
   const axisym::Velocities va = ax.velocities();
 
   s.model = "3d";
   s.mesh = 1;
   const threed::Model td(threed::model_options(s));
-  td.velocities(td.initial_positions());
+  threed::Points x = td.initial_positions();
+  for (int i = 0; i < x.rows(); ++i) x(i, 2) += bow * (x(i, 0) * x(i, 0) + x(i, 1) * x(i, 1));
+  td.velocities(x);
+  return {{va.centroid, va.pressure_drop}, {td.last_centroid_velocity(), td.last_pressure_drop()}};
+}
+
+}  // namespace
+
+TEST(ThreeDPore, InitialCentroidVelocityMatchesAxisym) {
+  const auto [ax, td] = both_models(0.0);
   // Level 1 (80 elements, wall mesh 0.35) already agrees to 0.12 %.
-  EXPECT_NEAR(td.last_centroid_velocity() / va.centroid, 1.0, 5e-3);
-  EXPECT_NEAR(td.last_pressure_drop(), 0.0, 1e-6);
+  EXPECT_NEAR(td.centroid / ax.centroid, 1.0, 5e-3);
+}
+
+TEST(ThreeDPore, PressureDropOfABowedShapeMatchesAxisym) {
+  const double bow = 0.1;
+  const auto [ax, td] = both_models(bow);
+  // Not the symmetric zero: dP of the bowed shape is O(10) in mu V / ell.
+  ASSERT_GT(std::abs(ax.pressure_drop), 1.0);
+  // Measured: -12.560 (axisym level 3), -12.564 (3D level 1); axisym level 5 and 3D level
+  // 2 both give -12.615, so 1 % covers the discretisation of either model.
+  EXPECT_NEAR(td.pressure_drop / ax.pressure_drop, 1.0, 0.01);
+  // The bowing strains are coarse on 80 elements: 3D level 1 is 2.3 % above axisym on the
+  // centroid velocity (level 2: 0.45 %).
+  EXPECT_NEAR(td.centroid / ax.centroid, 1.0, 0.03);
+  // bow -> -bow is the mirror image z -> -z of the shape (the spheroid and both walls are
+  // fore-aft symmetric), under which dP changes sign.
+  const auto [ax_mirror, td_mirror] = both_models(-bow);
+  EXPECT_NEAR(ax_mirror.pressure_drop, -ax.pressure_drop, 1e-9 * std::abs(ax.pressure_drop));
+  EXPECT_NEAR(td_mirror.pressure_drop, -td.pressure_drop, 1e-9 * std::abs(td.pressure_drop));
 }
 
 TEST(ThreeDPore, SquarePoreCapsulesOfSection44) {
   // Section 4.4: the two capsules of fig. 13, whose (L/ell, v/V) the paper reads from its
-  // fig. 12: a/ell = 0.865, Ca = 0.06 -> L = 1.7, v = 1.33; a/ell = 1.095, Ca = 0.04 ->
-  // L = 2.5, v = 1.19. Values read off a chart: 3 % on L, 2 % on v.
-  struct Case {
-    double a, ca, length, velocity;
-  };
-  for (const Case c : {Case{0.865, 0.06, 1.7, 1.33}, Case{1.095, 0.04, 2.5, 1.19}}) {
+  // fig. 12 (data/section44_capsules.csv). Values read off a chart: 3 % on L, 2 % on v.
+  const CsvTable t = read_reference_table("section44_capsules.csv");
+  for (std::size_t i = 0; i < t.rows(); ++i) {
+    const double a = t.number("size_ratio", i), ca = t.number("ca", i);
     common::Scene s;
     s.model = "3d";
     s.pore = "square";
-    s.size_ratio = c.a;
-    s.ca = c.ca;
+    s.size_ratio = a;
+    s.ca = ca;
     s.mesh = 2;
     s.threads = 2;
     s.quiet = true;
     const common::RunResult r = threed::run(s);
-    ASSERT_EQ(r.outcome, common::Outcome::Steady) << c.a;
-    EXPECT_NEAR(r.metrics.length / c.length, 1.0, 0.03) << c.a;
-    EXPECT_NEAR(r.velocity / c.velocity, 1.0, 0.02) << c.a;
-    EXPECT_NEAR(r.volume, 1.0, 1e-3) << c.a;
+    ASSERT_EQ(r.outcome, common::Outcome::Steady) << a;
+    EXPECT_NEAR(r.metrics.length / t.number("length", i), 1.0, 0.03) << a;
+    EXPECT_NEAR(r.velocity / t.number("velocity_ratio", i), 1.0, 0.02) << a;
+    EXPECT_NEAR(r.volume, 1.0, 1e-3) << a;
   }
 }

@@ -2,8 +2,9 @@
 // Ca = mu rate a / G_s):
 // - simple shear: the steady Taylor deformation D12 of a neo-Hookean capsule (lambda = 1)
 //   against Ramanujan & Pozrikidis (1998, J. Fluid Mech. 361, 117) and Doddi & Bagchi
-//   (2008, Int. J. Multiphase Flow 34, 966), values read off their D(t) figures. Both
-//   papers scale Ca with E_s = 3 G_s: their Ca = 0.05 and 0.1 are Ca = 0.15 and 0.3 here.
+//   (2008, Int. J. Multiphase Flow 34, 966), values read off their D(t) figures
+//   (data/shear_taylor_deformation.csv). Both papers scale Ca with E_s = 3 G_s: their
+//   Ca = 0.05 and 0.1 are Ca = 0.15 and 0.3 here.
 // - uniaxial extension: the 3D shape matches the axisymmetric model where the membrane is
 //   not in hoop compression (small Ca; see the note on compression below).
 
@@ -13,9 +14,12 @@
 
 #include "axisym/run.hpp"
 #include "common/profile.hpp"
+#include "support.hpp"
 #include "threed/run.hpp"
 
 using namespace capsule;
+using capsule::testing::CsvTable;
+using capsule::testing::read_reference_table;
 
 namespace {
 
@@ -37,6 +41,17 @@ double metric(const common::RunResult& r, const std::string& name) {
   return NAN;
 }
 
+// Middle of the range of D12 the two papers give at this Ca (read off their figures).
+double published_deformation(double ca) {
+  const CsvTable t = read_reference_table("shear_taylor_deformation.csv");
+  double lo = INFINITY, hi = -INFINITY;
+  for (std::size_t i = 0; i < t.rows(); ++i)
+    if (std::abs(t.number("ca", i) - ca) < 1e-9)
+      lo = std::min(lo, t.number("d_min", i)), hi = std::max(hi, t.number("d_max", i));
+  EXPECT_LE(lo, hi) << "no published value at Ca = " << ca;
+  return 0.5 * (lo + hi);
+}
+
 }  // namespace
 
 TEST(ThreeDShear, TaylorDeformationAgainstPublishedValues) {
@@ -44,7 +59,7 @@ TEST(ThreeDShear, TaylorDeformationAgainstPublishedValues) {
   // the tolerance covers the spread of the two papers and the level-2 discretisation.
   const common::RunResult r = shear_run(0.3, 8.0);
   ASSERT_NE(r.outcome, common::Outcome::Diverged);
-  EXPECT_NEAR(metric(r, "taylor_deformation"), 0.389, 0.015);
+  EXPECT_NEAR(metric(r, "taylor_deformation"), published_deformation(0.3), 0.015);
   EXPECT_GT(metric(r, "inclination"), 0.08);  // major axis inclined towards the flow
   EXPECT_LT(metric(r, "inclination"), 0.25);
   EXPECT_NEAR(r.volume, 1.0, 1e-3);  // flux-free velocities; BDF error only
@@ -54,7 +69,7 @@ TEST(ThreeDShear, TaylorDeformationAtLowerCa) {
   // Ca = 0.15: R&P 0.261-0.264, D&B 0.274-0.279.
   const common::RunResult r = shear_run(0.15, 6.0);
   ASSERT_NE(r.outcome, common::Outcome::Diverged);
-  EXPECT_NEAR(metric(r, "taylor_deformation"), 0.27, 0.015);
+  EXPECT_NEAR(metric(r, "taylor_deformation"), published_deformation(0.15), 0.015);
 }
 
 TEST(ThreeDExtension, MatchesAxisymmetricModelAtSmallCa) {
