@@ -12,11 +12,10 @@ std::vector<CutPoint> plane_cut(const SurfaceMesh& m, const Points& x,
   std::vector<CutPoint> out;
   auto at = [&](const std::array<int, 6>& t, double xi, double eta) {
     const P2Basis b = p2_basis(xi, eta);
-    CutPoint p{Eigen::Vector3d::Zero(), Eigen::Matrix3d::Zero()};
-    for (int i = 0; i < 6; ++i) {
-      p.x += b.n[i] * x.row(t[i]).transpose();
-      if (!node_tau.empty()) p.tau += b.n[i] * node_tau[t[i]];
-    }
+    CutPoint p{p2_sum(b.n, [&](int i) -> Eigen::Vector3d { return x.row(t[i]).transpose(); }),
+               Eigen::Matrix3d::Zero()};
+    if (!node_tau.empty())
+      p.tau = p2_sum(b.n, [&](int i) -> const Eigen::Matrix3d& { return node_tau[t[i]]; });
     return p;
   };
   for (const auto& t : m.tri) {

@@ -12,20 +12,34 @@ namespace {
 
 constexpr int kDegree = 6;  // Dunavant degree for energy, forces and mass matrix
 
-// Covariant basis g_xi, g_eta of element nodes x at a point with basis b.
-void tangents(const Points& x, const std::array<int, 6>& t, const P2Basis& b, Eigen::Vector3d& g1,
-              Eigen::Vector3d& g2) {
-  g1.setZero(), g2.setZero();
-  for (int i = 0; i < 6; ++i) {
-    const Eigen::Vector3d xi = x.row(t[i]).transpose();
-    g1 += b.dxi[i] * xi, g2 += b.deta[i] * xi;
-  }
+// Covariant basis g_xi, g_eta of the element t of nodes x at a point with basis b.
+P2Tangents tangents(const Points& x, const std::array<int, 6>& t, const P2Basis& b) {
+  return p2_tangents(b, [&](int i) -> Eigen::Vector3d { return x.row(t[i]).transpose(); });
 }
 
-Eigen::Matrix2d metric(const Eigen::Vector3d& g1, const Eigen::Vector3d& g2) {
+Eigen::Matrix2d metric(const P2Tangents& t) {
   Eigen::Matrix2d g;
-  g << g1.dot(g1), g1.dot(g2), g1.dot(g2), g2.dot(g2);
+  g << t.g1.dot(t.g1), t.g1.dot(t.g2), t.g1.dot(t.g2), t.g2.dot(t.g2);
   return g;
+}
+
+// Deformed metric g_ab and the invariants of C = G^-1 g (eigenvalues l1^2, l2^2), from the
+// inverse and the determinant of the reference metric G_ab.
+struct Strain {
+  Eigen::Matrix2d g;
+  double trace, det;  // l1^2 + l2^2, (l1 l2)^2
+};
+Strain strain(const Eigen::Matrix2d& g_ref_inv, double det_g_ref, const P2Tangents& t) {
+  const Eigen::Matrix2d g = metric(t);
+  return {g, (g_ref_inv * g).trace(), g.determinant() / det_g_ref};
+}
+
+// Second Piola-Kirchhoff tension S^ab = 2 dw/dg_ab = 2 (w_tr G^ab + w_det det C g^ab): the
+// one place the law turns stretches into tensions.
+Eigen::Matrix2d pk2_tension(const common::MembraneLaw& law, const Eigen::Matrix2d& g_ref_inv,
+                            const Strain& c) {
+  const common::InvariantDerivatives d = law.invariant_derivatives(c.trace, c.det);
+  return 2.0 * (d.d_trace * g_ref_inv + d.d_det * c.det * c.g.inverse());
 }
 
 }  // namespace
@@ -38,9 +52,7 @@ MembraneFE::MembraneFE(const SurfaceMesh& reference, const common::MembraneLaw& 
       QuadPoint q;
       q.element = e;
       q.basis = p2_basis(rule.p[k][0], rule.p[k][1]);
-      Eigen::Vector3d g1, g2;
-      tangents(ref_.x, ref_.tri[e], q.basis, g1, g2);
-      const Eigen::Matrix2d g = metric(g1, g2);
+      const Eigen::Matrix2d g = metric(tangents(ref_.x, ref_.tri[e], q.basis));
       q.det_g = g.determinant();
       assert(q.det_g > 0);
       q.g_inv = g.inverse();
@@ -136,13 +148,10 @@ Eigen::MatrixXd MembraneFE::load_jacobian(const Points& x) const {
 double MembraneFE::energy(const Points& x) const {
   double w = 0.0;
   for (const QuadPoint& q : qp_) {
-    Eigen::Vector3d g1, g2;
-    tangents(x, ref_.tri[q.element], q.basis, g1, g2);
-    const Eigen::Matrix2d g = metric(g1, g2);
-    // Eigenvalues of C = G^-1 g are l1^2, l2^2.
-    const double tr = (q.g_inv * g).trace(), det = g.determinant() / q.det_g;
-    const double disc = std::sqrt(std::max(0.0, 0.25 * tr * tr - det));
-    const double a = 0.5 * tr + disc, b = std::max(det / a, 1e-300);
+    const Strain c = strain(q.g_inv, q.det_g, tangents(x, ref_.tri[q.element], q.basis));
+    // l1^2, l2^2 as the eigenvalues of C.
+    const double disc = std::sqrt(std::max(0.0, 0.25 * c.trace * c.trace - c.det));
+    const double a = 0.5 * c.trace + disc, b = std::max(c.det / a, 1e-300);
     w += q.weight * law_.energy(std::sqrt(a), std::sqrt(b));
   }
   return w;
@@ -152,14 +161,10 @@ Points MembraneFE::forces(const Points& x) const {
   Points f = Points::Zero(x.rows(), 3);
   for (const QuadPoint& q : qp_) {
     const auto& t = ref_.tri[q.element];
-    Eigen::Vector3d g1, g2;
-    tangents(x, t, q.basis, g1, g2);
-    const Eigen::Matrix2d g = metric(g1, g2);
-    const double tr = (q.g_inv * g).trace(), det = g.determinant() / q.det_g;
-    const common::InvariantDerivatives d = law_.invariant_derivatives(tr, det);
-    // Second Piola-Kirchhoff S^ab = 2 dw/dg_ab = 2 (w_tr G^ab + w_det det C g^ab).
-    const Eigen::Matrix2d s = 2.0 * (d.d_trace * q.g_inv + d.d_det * det * g.inverse());
-    const Eigen::Vector3d s1 = s(0, 0) * g1 + s(0, 1) * g2, s2 = s(1, 0) * g1 + s(1, 1) * g2;
+    const P2Tangents g = tangents(x, t, q.basis);
+    const Eigen::Matrix2d s = pk2_tension(law_, q.g_inv, strain(q.g_inv, q.det_g, g));
+    const Eigen::Vector3d s1 = s(0, 0) * g.g1 + s(0, 1) * g.g2,
+                          s2 = s(1, 0) * g.g1 + s(1, 1) * g.g2;
     for (int i = 0; i < 6; ++i)
       f.row(t[i]) += q.weight * (q.basis.dxi[i] * s1 + q.basis.deta[i] * s2).transpose();
   }
@@ -172,9 +177,8 @@ Points MembraneFE::load(const Points& x) const {
   std::size_t slot = 0;
   for (const QuadPoint& q : qp_) {
     const auto& t = ref_.tri[q.element];
-    Eigen::Vector3d g1, g2;
-    tangents(x, t, q.basis, g1, g2);
-    const double da = q.weight / std::sqrt(q.det_g) * g1.cross(g2).norm();  // deformed dA
+    const P2Tangents g = tangents(x, t, q.basis);
+    const double da = q.weight / std::sqrt(q.det_g) * g.g1.cross(g.g2).norm();  // deformed dA
     for (int i = 0; i < 6; ++i)
       for (int j = 0; j < 6; ++j)
         m.valuePtr()[mass_slot_[slot++]] += da * q.basis.n[i] * q.basis.n[j];
@@ -192,18 +196,14 @@ std::vector<Eigen::Matrix3d> MembraneFE::node_tensions(const Points& x) const {
     const auto& t = ref_.tri[e];
     for (int node = 0; node < 6; ++node) {
       const P2Basis b = p2_basis(kP2Nodes[node][0], kP2Nodes[node][1]);
-      Eigen::Vector3d g1, g2, h1, h2;
-      tangents(ref_.x, t, b, h1, h2);
-      tangents(x, t, b, g1, g2);
-      const Eigen::Matrix2d gref = metric(h1, h2), g = metric(g1, g2);
-      const Eigen::Matrix2d gref_inv = gref.inverse();
-      const double tr = (gref_inv * g).trace(), det = g.determinant() / gref.determinant();
-      const common::InvariantDerivatives d = law_.invariant_derivatives(tr, det);
-      const Eigen::Matrix2d s = 2.0 * (d.d_trace * gref_inv + d.d_det * det * g.inverse());
+      const Eigen::Matrix2d gref = metric(tangents(ref_.x, t, b)), gref_inv = gref.inverse();
+      const P2Tangents g = tangents(x, t, b);
+      const Strain c = strain(gref_inv, gref.determinant(), g);
+      const Eigen::Matrix2d s = pk2_tension(law_, gref_inv, c);
       // Cauchy tension tau = (1/J) S^ab g_a g_b, J = sqrt(det C) the area dilatation.
       Eigen::Matrix<double, 3, 2> gm;
-      gm << g1, g2;
-      tau[t[node]] += gm * s * gm.transpose() / std::sqrt(det);
+      gm << g.g1, g.g2;
+      tau[t[node]] += gm * s * gm.transpose() / std::sqrt(c.det);
       ++count[t[node]];
     }
   }

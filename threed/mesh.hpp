@@ -6,6 +6,7 @@
 
 #include <Eigen/Dense>
 #include <array>
+#include <type_traits>
 #include <vector>
 
 namespace capsule::threed {
@@ -28,6 +29,26 @@ struct P2Basis {
 };
 P2Basis p2_basis(double xi, double eta);
 
+/// sum_i c_i v_i over the six nodes, node(i) giving v_i (a vector or a matrix): the P2
+/// interpolation of a nodal field (c = n) or its derivatives along the reference axes
+/// (c = dxi, deta).
+template <class Node, class T = std::decay_t<std::invoke_result_t<Node, int>>>
+T p2_sum(const std::array<double, 6>& c, Node node) {
+  T s = T::Zero();
+  for (int i = 0; i < 6; ++i) s += c[i] * node(i);
+  return s;
+}
+
+/// Covariant tangents g_xi = dx/dxi, g_eta = dx/deta of a P2 element whose node i is at
+/// node(i), at the point of basis b (the surface element is |g_xi x g_eta| d(xi) d(eta)).
+struct P2Tangents {
+  Eigen::Vector3d g1, g2;
+};
+template <class Node>
+P2Tangents p2_tangents(const P2Basis& b, Node node) {
+  return {p2_sum(b.dxi, node), p2_sum(b.deta, node)};
+}
+
 /// Reference coordinates of the six nodes.
 constexpr std::array<std::array<double, 2>, 6> kP2Nodes{
     {{0.0, 0.0}, {1.0, 0.0}, {0.0, 1.0}, {0.5, 0.0}, {0.5, 0.5}, {0.0, 0.5}}};
@@ -40,9 +61,8 @@ struct SurfacePoint {
   const std::array<int, 6>* element;
   /// P2 interpolation of a nodal field at this point.
   Eigen::Vector3d interpolate(const Points& field) const {
-    Eigen::Vector3d v = Eigen::Vector3d::Zero();
-    for (int i = 0; i < 6; ++i) v += basis->n[i] * field.row((*element)[i]).transpose();
-    return v;
+    return p2_sum(basis->n,
+                  [&](int i) -> Eigen::Vector3d { return field.row((*element)[i]).transpose(); });
   }
 };
 
@@ -68,11 +88,8 @@ void capsule::threed::for_each_surface_point(const SurfaceMesh& m, const Points&
   for (const auto& t : m.tri)
     for (int k = 0; k < rule.size(); ++k) {
       const P2Basis& b = basis[k];
-      Eigen::Vector3d p = Eigen::Vector3d::Zero(), g1 = p, g2 = p;
-      for (int i = 0; i < 6; ++i) {
-        const Eigen::Vector3d xi = x.row(t[i]).transpose();
-        p += b.n[i] * xi, g1 += b.dxi[i] * xi, g2 += b.deta[i] * xi;
-      }
-      f(SurfacePoint{p, rule.w[k] * g1.cross(g2), &b, &t});
+      auto node = [&](int i) -> Eigen::Vector3d { return x.row(t[i]).transpose(); };
+      const P2Tangents g = p2_tangents(b, node);
+      f(SurfacePoint{p2_sum(b.n, node), rule.w[k] * g.g1.cross(g.g2), &b, &t});
     }
 }
