@@ -63,10 +63,7 @@ struct BlockSink {
     for (auto& b : m) b.setZero();
   }
   void operator()(const Sample& s, double w) {
-    const Eigen::Vector3d r = s.y - target;
-    const double rn = r.norm();
-    const Eigen::Matrix3d j =
-        (Eigen::Matrix3d::Identity() + r * r.transpose() / (rn * rn)) * (w * s.da / rn);
+    const Eigen::Matrix3d j = stokeslet(s.y - target, w * s.da);
     for (int k = 0; k < 6; ++k) m[k] += s.n[k] * j;
   }
 };
@@ -140,6 +137,8 @@ Eigen::Vector3d stokeslet_sum(const PointSources& src, double tx, double ty, dou
 #if defined(__AVX512F__)
   // 1/r from the 14-bit hardware estimate and two Newton steps (relative error about
   // 1e-16): the sqrt and the divide, whose throughput bounds the plain loop, become FMAs.
+  // The same J.f as stokeslet_add, eight sources at a time; tests/test_threed_stokeslet.cpp
+  // holds the two to round-off.
   {
     const __m512d vtx = _mm512_set1_pd(tx), vty = _mm512_set1_pd(ty), vtz = _mm512_set1_pd(tz);
     const __m512d half = _mm512_set1_pd(0.5), three_halves = _mm512_set1_pd(1.5);
@@ -165,13 +164,8 @@ Eigen::Vector3d stokeslet_sum(const PointSources& src, double tx, double ty, dou
     ux = _mm512_reduce_add_pd(ax), uy = _mm512_reduce_add_pd(ay), uz = _mm512_reduce_add_pd(az);
   }
 #endif
-  for (; s < ns; ++s) {
-    const double rx = sx[s] - tx, ry = sy[s] - ty, rz = sz[s] - tz;
-    const double inv_r = 1.0 / std::sqrt(rx * rx + ry * ry + rz * rz);
-    const double rf = (rx * fx[s] + ry * fy[s] + rz * fz[s]) * inv_r * inv_r;
-    ux += inv_r * (fx[s] + rf * rx), uy += inv_r * (fy[s] + rf * ry),
-        uz += inv_r * (fz[s] + rf * rz);
-  }
+  for (; s < ns; ++s)
+    stokeslet_add(sx[s] - tx, sy[s] - ty, sz[s] - tz, fx[s], fy[s], fz[s], 1.0, ux, uy, uz);
   return {ux, uy, uz};
 }
 

@@ -6,6 +6,7 @@
 
 #include "common/pore_flow.hpp"
 #include "common/quadrature.hpp"
+#include "threed/stokeslet.hpp"
 
 namespace capsule::threed {
 
@@ -65,9 +66,7 @@ struct Hat3 {
 
 void add_point(const Eigen::Vector3d& y, const Eigen::Vector3d& t, double w, double l0, double l1,
                double l2, Hat3& h) {
-  const Eigen::Vector3d r = y - t;
-  const double rn = r.norm();
-  const Eigen::Matrix3d j = (Eigen::Matrix3d::Identity() + r * r.transpose() / (rn * rn)) / rn;
+  const Eigen::Matrix3d j = stokeslet(y - t);
   h.m[0] += w * l0 * j, h.m[1] += w * l1 * j, h.m[2] += w * l2 * j;
 }
 
@@ -225,10 +224,10 @@ Points flat_single_layer(const FlatMesh& m, const Points& f, const Points& targe
       if (vertex < 0 && (els[e].centre - t).norm() > kFar * els[e].size) continue;
       for (int k = 0; k < nk; ++k) {  // take the far-field share of this element back out
         const int s = e * nk + k;
-        const Eigen::Vector3d r(src.x[s] - t.x(), src.y[s] - t.y(), src.z[s] - t.z());
-        const Eigen::Vector3d fs(src.fx[s], src.fy[s], src.fz[s]);
-        const double rn = r.norm();
-        acc -= (fs + r * r.dot(fs) / (rn * rn)) / rn;
+        Eigen::Vector3d far = Eigen::Vector3d::Zero();
+        stokeslet_add(src.x[s] - t.x(), src.y[s] - t.y(), src.z[s] - t.z(), src.fx[s], src.fy[s],
+                      src.fz[s], 1.0, far.x(), far.y(), far.z());
+        acc -= far;
       }
       Hat3 h;
       for (auto& mm : h.m) mm.setZero();
