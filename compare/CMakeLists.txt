@@ -1,8 +1,12 @@
 # The comparison layer as a library (the tests use its agreement metrics) and the program.
 add_library(capsule_compare STATIC bench.cpp camax.cpp camax_table.cpp chart.cpp
-  compare.cpp figures.cpp study.cpp)
+  compare.cpp figures.cpp gnuplot.cpp jobs.cpp study.cpp)
 target_include_directories(capsule_compare PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(capsule_compare PUBLIC capsule_axisym capsule_threed capsule_common
   nlohmann_json::nlohmann_json PRIVATE OpenMP::OpenMP_CXX)
+# The gnuplot templates are read at run time from the source tree (data/gnuplot), so that
+# an edited template takes effect without a rebuild; $CAPSULE_DATA_DIR overrides it.
+set_source_files_properties(gnuplot.cpp PROPERTIES
+  COMPILE_DEFINITIONS "CAPSULE_DATA_DIR=\"${PROJECT_SOURCE_DIR}/data\"")
 add_executable(capsule main.cpp)
 target_link_libraries(capsule PRIVATE capsule_compare CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -9,7 +9,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <future>
 #include <nlohmann/json.hpp>
 
 #include "axisym/run.hpp"
@@ -17,6 +16,7 @@
 #include "common/io.hpp"
 #include "compare/commands.hpp"
 #include "compare/figures.hpp"
+#include "compare/jobs.hpp"
 #include "threed/run.hpp"
 
 namespace capsule::compare {
@@ -114,18 +114,16 @@ nlohmann::json camax_search(const common::Scene& given, const CamaxOptions& o,
     return std::pair{lo, hi};
   };
   auto probe_pair = [&](double c1, double c2) {
-    auto f2 = std::async(std::launch::async, probe, c2);
-    Probe p1 = probe(c1);
-    Probe p2 = f2.get();
-    for (const Probe* p : {&p1, &p2})
+    std::vector<Probe> pair = run_jobs<Probe>(
+        {[&probe, c1] { return probe(c1); }, [&probe, c2] { return probe(c2); }}, 2);
+    for (const Probe* p : {&pair[0], &pair[1]})
       if (!base.quiet)
         std::fprintf(
             stderr, "camax: Ca = %.5f -> %s at t = %.1f (%.1f s)\n", p->ca,
             p->record["outcome"].get<std::string>().c_str(),
             p->record["time"].is_number() ? p->record["time"].get<double>() : NAN,
             p->record["wall_seconds"].is_number() ? p->record["wall_seconds"].get<double>() : NAN);
-    probes.push_back(std::move(p1));
-    probes.push_back(std::move(p2));
+    for (Probe& p : pair) probes.push_back(std::move(p));
   };
   const double g = o.growth;
   // Bracket: from the known outcomes if any, else from the given pair or (Ca, g Ca); a

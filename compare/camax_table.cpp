@@ -12,6 +12,7 @@
 #include "common/io.hpp"
 #include "compare/commands.hpp"
 #include "compare/figures.hpp"
+#include "compare/gnuplot.hpp"
 
 namespace capsule::compare {
 
@@ -54,6 +55,25 @@ std::vector<Row> gather(const fs::path& out) {
     return std::tie(a3, a.level, a.size_ratio) < std::tie(b3, b.level, b.size_ratio);
   });
   return rows;
+}
+
+// camax.{png,pdf} from camax.dat, whose blocks are titled `titles`: one curve per block
+// on the left, the 3D blocks' ratios to the axisymmetric bound on the right.
+void draw_table(const fs::path& out, const std::vector<std::string>& titles) {
+  const char* colours[] = {"#1f4e9c", "#c0392b", "#27ae60", "#8e44ad", "#d35400", "#7f8c8d"};
+  std::ostringstream brackets, ratios;
+  for (std::size_t b = 0; b < titles.size(); ++b) {
+    brackets << (b ? ", " : "") << "'camax.dat' index " << b
+             << " using 1:2:3:4 with yerrorlines lw 2 pt 7 lc rgb '" << colours[b % 6]
+             << "' title '" << titles[b] << "'";
+    if (titles[b].rfind("3D", 0) == 0)
+      ratios << ", 'camax.dat' index " << b
+             << " using 1:($5 > 0 ? $5 : NaN):6:7 with yerrorlines lw 2 pt 7 lc rgb '"
+             << colours[b % 6] << "' title '" << titles[b] << "'";
+  }
+  render_figures(
+      out, "camax.gp", "# written by capsule compare --camax; redraw with `gnuplot camax.gp`",
+      {{"camax", {{"BRACKETS", brackets.str()}, {"RATIOS", ratios.str()}}}}, kPairCanvas);
 }
 
 // camax.csv (every search found), camax.dat (gnuplot blocks: axisym, then 3D by level)
@@ -108,30 +128,7 @@ void write_table(const fs::path& out) {
                      "ratio_to_axisym", "probes", "probe_seconds"},
                     cols);
   common::write_text_atomic(out / "camax.dat", dat.str());
-  std::ostringstream g;
-  g << "# written by capsule compare --camax; redraw with `gnuplot camax.gp`\n";
-  const char* colours[] = {"#1f4e9c", "#c0392b", "#27ae60", "#8e44ad", "#d35400", "#7f8c8d"};
-  for (const auto& [term, ext] :
-       {std::pair{"pngcairo size 1100,450 enhanced font 'Sans,11'", "png"},
-        std::pair{"pdfcairo size 7.5in,3.2in enhanced font 'Sans,9'", "pdf"}}) {
-    g << "reset\nset terminal " << term << "\nset output 'camax." << ext
-      << "'\nset multiplot layout 1,2 title 'Ca_{max}, circular pore (bracket: steady to "
-         "elongating)'\nset xlabel 'a / R'\nset key top right\nset grid\nset offsets 0.05, 0.05, "
-         "0, 0\n"
-      << "set ylabel 'Ca_{max} = {/Symbol m} V / G_s'\nplot ";
-    for (int b = 0; b < blocks; ++b)
-      g << (b ? ", " : "") << "'camax.dat' index " << b
-        << " using 1:2:3:4 with yerrorlines lw 2 pt 7 lc rgb '" << colours[b % 6] << "' title '"
-        << titles[b] << "'";
-    g << "\nset ylabel 'Ca_{max} 3D / axisymmetric'\nset yrange [0.9:1.7]\nplot 1.1 with "
-         "lines dt 2 lc rgb 'black' title 'paper: about 1.1'";
-    for (int b = 0; b < blocks; ++b)
-      if (titles[b].rfind("3D", 0) == 0)
-        g << ", 'camax.dat' index " << b << " using 1:($5 > 0 ? $5 : NaN):6:7 with yerrorlines "
-          << "lw 2 pt 7 lc rgb '" << colours[b % 6] << "' title '" << titles[b] << "'";
-    g << "\nunset multiplot\nunset output\n";
-  }
-  if (blocks > 0) run_gnuplot(out, "camax.gp", g.str());
+  if (blocks > 0) draw_table(out, titles);
 }
 
 }  // namespace

@@ -5,20 +5,20 @@
 // resumes where it stopped.
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
-#include <mutex>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <sstream>
-#include <thread>
 #include <vector>
 
 #include "common/io.hpp"
 #include "compare/commands.hpp"
 #include "compare/figures.hpp"
+#include "compare/gnuplot.hpp"
+#include "compare/jobs.hpp"
 
 namespace capsule::compare {
 
@@ -55,6 +55,25 @@ nlohmann::json read_summary(const fs::path& dir) {
   return read_json(dir / "summary.json");
 }
 
+// One case as a `capsule run` process writing into partial/, renamed into place when
+// complete so that a case counts as finished in one step; true when it finished.
+bool run_case(const std::string& program, const common::Scene& base, const ChartCase& c) {
+  fs::create_directories(c.dir);
+  fs::remove_all(c.dir / "partial");
+  const int status = std::system(case_command(program, base, c).c_str());
+  const bool ok = status == 0 && fs::exists(c.dir / "partial" / "summary.json");
+  if (ok) {
+    for (const auto& e : fs::directory_iterator(c.dir / "partial"))
+      fs::rename(e.path(), c.dir / e.path().filename());
+    fs::remove(c.dir / "partial");
+  }
+  // One fprintf per line: stdio locks the stream, so lines from parallel cases stay whole.
+  if (!base.quiet)
+    std::fprintf(stderr, "chart: Ca = %g, %s: %s\n", c.ca, c.model.c_str(),
+                 ok ? read_summary(c.dir).value("outcome", "?").c_str() : "failed (see run.log)");
+  return ok;
+}
+
 double metric(const nlohmann::json& s, const char* name) {
   if (s.is_null() || !s.contains("metrics") || !s["metrics"].contains(name) ||
       !s["metrics"][name].is_number())
@@ -80,33 +99,11 @@ int chart_command(const std::string& program, const common::Scene& base,
   // 3D cases first: they are the long ones, so the axisymmetric ones fill the gaps.
   std::stable_partition(todo.begin(), todo.end(),
                         [](const ChartCase& c) { return c.model == "3d"; });
-  std::atomic<std::size_t> next{0};
-  std::mutex print;
-  int failures = 0;
-  auto worker = [&]() {
-    for (std::size_t i; (i = next++) < todo.size();) {
-      const ChartCase& c = todo[i];
-      fs::create_directories(c.dir);
-      fs::remove_all(c.dir / "partial");
-      const int status = std::system(case_command(program, base, c).c_str());
-      // The run wrote into partial/; the rename makes the case finished in one step.
-      bool ok = status == 0 && fs::exists(c.dir / "partial" / "summary.json");
-      if (ok) {
-        for (const auto& e : fs::directory_iterator(c.dir / "partial"))
-          fs::rename(e.path(), c.dir / e.path().filename());
-        fs::remove(c.dir / "partial");
-      }
-      std::lock_guard<std::mutex> lock(print);
-      if (!ok) ++failures;
-      if (!base.quiet)
-        std::fprintf(
-            stderr, "chart: Ca = %g, %s: %s\n", c.ca, c.model.c_str(),
-            ok ? read_summary(c.dir).value("outcome", "?").c_str() : "failed (see run.log)");
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int k = 0; k < jobs; ++k) pool.emplace_back(worker);
-  for (std::thread& t : pool) t.join();
+  std::vector<std::function<bool()>> cases;
+  for (const ChartCase& c : todo)
+    cases.push_back([&program, &base, c] { return run_case(program, base, c); });
+  const std::vector<bool> ok = run_jobs(cases, jobs);
+  const int failures = int(std::count(ok.begin(), ok.end(), false));
 
   // chart.csv: one row per Ca, both models side by side, and the wall-time ratio.
   std::vector<std::vector<double>> cols(14);
@@ -148,31 +145,18 @@ int chart_command(const std::string& program, const common::Scene& base,
                      "velocity_axisym", "velocity_3d", "tau1_max_axisym", "tau1_max_3d",
                      "steady_axisym", "steady_3d", "wall_s_axisym", "wall_s_3d", "speed_ratio"},
                     clean);
-  std::ostringstream g;
-  g << "# written by capsule compare --chart; redraw with `gnuplot chart.gp`\n";
-  for (const auto& [term, ext] :
-       {std::pair{"pngcairo size 1100,800 enhanced font 'Sans,11'", "png"},
-        std::pair{"pdfcairo size 7.5in,5.5in enhanced font 'Sans,9'", "pdf"}}) {
-    g << "reset\nset datafile separator ','\nset terminal " << term << "\nset output 'chart." << ext
-      << "'\nset multiplot layout 2,2 title 'a / R = " << base.size_ratio
-      << ", circular pore: axisymmetric (level 3) and 3D (level " << base.mesh << ")'\n"
-      << "set xlabel 'Ca'\nset key top left\n";
-    const char* names[] = {"length L / R", "axial length L_a / R", "velocity v_O / V",
-                           "{/Symbol t}_1 max / G_s"};
-    for (int p = 0; p < 4; ++p)
-      g << "set ylabel '" << names[p] << "'\nplot 'chart.csv' skip 1 using 1:" << 2 + 2 * p
-        << " with linespoints lw 2 pt 7 lc rgb '#1f4e9c' title 'axisymmetric', '' skip 1 using 1:"
-        << 3 + 2 * p << " with linespoints lw 2 pt 6 lc rgb '#c0392b' title '3D'\n";
-    g << "unset multiplot\nunset output\n";
-  }
-  const bool plotted = run_gnuplot(out, "chart.gp", g.str());
+  const bool plotted = render_figures(
+      out, "chart.gp", "# written by capsule compare --chart; redraw with `gnuplot chart.gp`",
+      {{"chart",
+        {{"SIZE_RATIO", gnuplot_number(base.size_ratio)}, {"LEVEL", std::to_string(base.mesh)}}}},
+      kGridCanvas);
   std::printf("%8s %10s %10s %10s %10s %10s %10s %8s\n", "Ca", "L_axisym", "L_3d", "v_axisym",
               "v_3d", "s_axisym", "s_3d", "ratio");
   for (std::size_t i = 0; i < clean[0].size(); ++i)
     std::printf("%8.4g %10.4f %10.4f %10.4f %10.4f %10.2f %10.1f %8.0f\n", clean[0][i], clean[1][i],
                 clean[2][i], clean[5][i], clean[6][i], clean[11][i], clean[12][i], clean[13][i]);
   std::printf("%s\nwrote %s\n",
-              plotted ? "figure: chart.{png,pdf}" : "gnuplot failed: see chart.gp.log",
+              plotted ? "figure: chart.{png,pdf}" : "figure: not drawn (see above)",
               (out / "chart.csv").string().c_str());
   return failures == 0 ? 0 : 1;
 }

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "common/io.hpp"
+#include "compare/gnuplot.hpp"
 
 namespace capsule::compare {
 
@@ -58,82 +59,76 @@ void write_circles(const fs::path& file, double r0) {
   common::write_csv(file, {"x_axisym", "y_axisym", "x_wall", "y_wall"}, {cx, cy, wx, wy});
 }
 
-std::string figure_script(const std::vector<Series>& series, const std::string& title,
-                          bool cross_section, double r0) {
+// The plot clauses of one profile.csv column pair, a clause per run (mirrored about the
+// axis for fig5a): axisymmetric runs as lines, 3D runs as points.
+std::string profile_clauses(const std::vector<Series>& series, const std::string& x,
+                            const std::string& y, bool mirror, const std::string& suffix,
+                            bool dashed = false) {
+  std::ostringstream p;
+  for (std::size_t k = 0; k < series.size(); ++k) {
+    const Series& s = series[k];
+    const std::string style =
+        s.lines ? (dashed ? "with lines lw 2 dt 2" : "with lines lw 2")
+                : (dashed ? "with points pt 6 ps 0.6" : "with points pt 7 ps 0.45");
+    p << (k ? ", \\\n     " : "") << "'" << s.folder << "/profile.csv' skip 1 using " << x << ":"
+      << y << " " << style << " lc rgb '" << s.colour << "' title '" << s.label << suffix << "'";
+    if (mirror)
+      p << ", \\\n     '" << s.folder << "/profile.csv' skip 1 using " << x << ":(-$" << y << ") "
+        << style << " lc rgb '" << s.colour << "' notitle";
+  }
+  return p.str();
+}
+
+// fig5b's clauses: the 3D cross-sections, then the axisymmetric circle (r0 finite) and the
+// wall (circular pore) from fig5b_circles.csv.
+std::string cross_clauses(const std::vector<Series>& series, double r0, bool wall) {
+  std::ostringstream p;
+  bool first = true;
+  for (const Series& s : series)
+    if (!s.lines) {
+      p << (first ? "" : ", ") << "'" << s.folder << "/cross_section.csv' skip 1 using 1:2 "
+        << "with points pt 7 ps 0.45 lc rgb '" << s.colour << "' title '" << s.label << "'";
+      first = false;
+    }
+  if (std::isfinite(r0))
+    p << ", \\\n     'fig5b_circles.csv' skip 1 using 1:2 with lines lw 2 lc rgb '"
+      << series.front().colour << "' title 'axisymmetric radius " << std::round(r0 * 1e4) / 1e4
+      << "'";
+  if (wall)
+    p << ", \\\n     'fig5b_circles.csv' skip 1 using 3:4 with lines lw 3 lc rgb 'black' "
+         "title 'wall'";
+  return p.str();
+}
+
+std::vector<Figure> profile_figures(const std::vector<Series>& series, const std::string& title,
+                                    bool cross_section, double r0) {
   const nlohmann::json& ref = series.front().summary;
   const std::string u = length_unit(ref);
   const bool pore = ref.value("scene", "pore") == "pore";
   const nlohmann::json metrics = ref.value("metrics", nlohmann::json::object());
-  auto plot_list = [&](const std::string& file, const std::string& x, const std::string& y,
-                       bool mirror, const std::string& suffix, bool dashed = false) {
-    std::ostringstream p;
-    for (std::size_t k = 0; k < series.size(); ++k) {
-      const Series& s = series[k];
-      const std::string style =
-          s.lines ? (dashed ? "with lines lw 2 dt 2" : "with lines lw 2")
-                  : (dashed ? "with points pt 6 ps 0.6" : "with points pt 7 ps 0.45");
-      p << (k ? ", \\\n     " : "") << "'" << s.folder << "/" << file << "' skip 1 using " << x
-        << ":" << y << " " << style << " lc rgb '" << s.colour << "' title '" << s.label << suffix
-        << "'";
-      if (mirror)
-        p << ", \\\n     '" << s.folder << "/" << file << "' skip 1 using " << x << ":(-$" << y
-          << ") " << style << " lc rgb '" << s.colour << "' notitle";
-    }
-    return p.str();
+  auto zones = [&metrics](const char* key) {
+    return shading(metrics.value(key, nlohmann::json::array()));
   };
-  std::ostringstream body5a, body5b, body6;
-  body5a << "set title '" << title << ": profiles in the yz-plane"
-         << (pore ? " (grey: compression, tau_2 < 0, axisymmetric)" : "") << "'\n"
-         << "set xlabel 'z / " << u << "'\nset ylabel 'y / " << u << "'\nset size ratio -1\n"
-         << "set key outside right top\n"
-         << shading(metrics.value("compression_z", nlohmann::json::array()));
-  if (pore)
-    body5a << "set yrange [-1.15:1.15]\nset arrow 100 from graph 0, first 1 to graph 1, first 1 "
-              "nohead lw 3 lc rgb 'black'\nset arrow 101 from graph 0, first -1 to graph 1, "
-              "first -1 nohead lw 3 lc rgb 'black'\n";
-  body5a << "plot " << plot_list("profile.csv", "3", "2", true, "") << "\n";
-  if (cross_section) {
-    body5b << "set title '" << title << ": cross-profiles at z = 0'\n"
-           << "set xlabel 'x / " << u << "'\nset ylabel 'y / " << u << "'\nset size ratio -1\n"
-           << "set key outside right top\nplot ";
-    bool first = true;
-    for (const Series& s : series)
-      if (!s.lines) {
-        body5b << (first ? "" : ", ") << "'" << s.folder << "/cross_section.csv' skip 1 using 1:2 "
-               << "with points pt 7 ps 0.45 lc rgb '" << s.colour << "' title '" << s.label << "'";
-        first = false;
-      }
-    if (std::isfinite(r0))
-      body5b << ", \\\n     'fig5b_circles.csv' skip 1 using 1:2 with lines lw 2 lc rgb '"
-             << series.front().colour << "' title 'axisymmetric radius "
-             << std::round(r0 * 1e4) / 1e4 << "'";
-    if (pore && ref.value("pore", "circle") == "circle")
-      body5b << ", \\\n     'fig5b_circles.csv' skip 1 using 3:4 with lines lw 3 lc rgb 'black' "
-                "title 'wall'";
-    body5b << "\n";
-  }
-  body6 << "set title '" << title << ": tensions along the yz profile'\n"
-        << "set xlabel '{/Symbol q} / {/Symbol p}'\nset ylabel 'tension / G_s'\nset size noratio\n"
-        << "set xrange [0:1]\nset key outside right top\nset xzeroaxis lt 1 lc rgb 'gray40'\n"
-        << shading(metrics.value("compression_theta", nlohmann::json::array())) << "plot "
-        << plot_list("profile.csv", "1", "4", false, ", {/Symbol t}_1") << ", \\\n     "
-        << plot_list("profile.csv", "1", "5", false, ", {/Symbol t}_2", true) << "\n";
-  // Each figure twice: PNG for the README and screens, PDF for papers.
-  std::ostringstream g;
-  g << "# written by capsule; redraw with `capsule plot .` or `gnuplot figures.gp`\n"
-    << "set datafile separator ','\nset encoding utf8\n";
-  const std::vector<std::pair<std::string, std::string>> figs = {
-      {"fig5a", body5a.str()}, {"fig5b", body5b.str()}, {"fig6", body6.str()}};
-  for (const auto& [name, body] : figs) {
-    if (body.empty()) continue;
-    for (const auto& [term, ext] :
-         {std::pair{"pngcairo size 1100,560 enhanced font 'Sans,12'", "png"},
-          std::pair{"pdfcairo size 7.5in,3.8in enhanced font 'Sans,10'", "pdf"}})
-      g << "reset\nset datafile separator ','\nset terminal " << term << "\nset output '" << name
-        << "." << ext << "'\n"
-        << body << "unset output\n";
-  }
-  return g.str();
+  std::vector<Figure> figs;
+  figs.push_back({"fig5a",
+                  {{"TITLE", title},
+                   {"UNIT", u},
+                   {"PORE", pore ? "1" : "0"},
+                   {"SHADING", zones("compression_z")},
+                   {"PROFILES", profile_clauses(series, "3", "2", true, "")}}});
+  if (cross_section)
+    figs.push_back(
+        {"fig5b",
+         {{"TITLE", title},
+          {"UNIT", u},
+          {"CURVES", cross_clauses(series, r0, pore && ref.value("pore", "circle") == "circle")}}});
+  figs.push_back(
+      {"fig6",
+       {{"TITLE", title},
+        {"SHADING", zones("compression_theta")},
+        {"TENSIONS", profile_clauses(series, "1", "4", false, ", {/Symbol t}_1") + ", \\\n     " +
+                         profile_clauses(series, "1", "5", false, ", {/Symbol t}_2", true)}}});
+  return figs;
 }
 
 std::string label(const nlohmann::json& summary) {
@@ -188,13 +183,6 @@ double radius_at_z0(const common::Profile& p) {
   return NAN;
 }
 
-bool run_gnuplot(const fs::path& dir, const std::string& name, const std::string& script) {
-  common::write_text_atomic(dir / name, script);
-  const std::string cmd =
-      "cd '" + dir.string() + "' && gnuplot '" + name + "' > '" + name + ".log' 2>&1";
-  return std::system(cmd.c_str()) == 0;
-}
-
 std::string draw_figures(const fs::path& dir) {
   std::vector<Series> series;
   const nlohmann::json comparison = read_json(dir / "comparison.json");
@@ -222,8 +210,10 @@ std::string draw_figures(const fs::path& dir) {
     r0 = radius_at_z0_csv(dir / series.front().folder / "profile.csv");
   }
   if (cross) write_circles(dir / "fig5b_circles.csv", std::isfinite(r0) ? r0 : 0.0);
-  if (!run_gnuplot(dir, "figures.gp", figure_script(series, title.str(), cross, r0)))
-    return "gnuplot failed (is gnuplot-nox installed?): see " + (dir / "figures.gp.log").string();
+  if (!render_figures(dir, "figures.gp",
+                      "# written by capsule; redraw with `capsule plot .` or `gnuplot figures.gp`",
+                      profile_figures(series, title.str(), cross, r0), kProfileCanvas))
+    return "figures not drawn (the reason is above)";
   std::string list = "figures:";
   for (const char* f : {"fig5a", "fig5b", "fig6"})
     if (fs::exists(dir / (std::string(f) + ".png")))

@@ -38,11 +38,6 @@ std::vector<std::vector<double>> read_csv_columns(const std::filesystem::path& f
 /// The JSON of a file (summary.json, comparison.json); null when missing or unreadable.
 nlohmann::json read_json(const std::filesystem::path& p);
 
-/// Writes the gnuplot script `name` into dir and runs it there (output in <name>.log);
-/// false when gnuplot failed or is missing.
-bool run_gnuplot(const std::filesystem::path& dir, const std::string& name,
-                 const std::string& script);
-
 /// Writes figures.gp into dir and runs gnuplot there: fig5a, fig5b (when a 3D run has a
 /// cross-section) and fig6, PNG and PDF. dir is a comparison folder (comparison.json,
 /// axisym/, threed/) or a run folder (summary.json). Returns "figures: ..." naming what

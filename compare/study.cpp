@@ -12,8 +12,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
-#include <future>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <numbers>
 #include <sstream>
@@ -22,6 +21,8 @@
 #include "common/io.hpp"
 #include "compare/commands.hpp"
 #include "compare/figures.hpp"
+#include "compare/gnuplot.hpp"
+#include "compare/jobs.hpp"
 #include "threed/run.hpp"
 
 namespace capsule::compare {
@@ -134,49 +135,55 @@ StabilityCell stability_cell(const std::string& model, int level, double ca, dou
   return c;
 }
 
-int stability_study(bool quick, const fs::path& out) {
-  struct Mesh {
-    std::string model;
-    int level;
-    std::vector<double> cas;
-    int threads;  // cells of one thread run two at a time
-  };
-  const std::vector<double> cas =
-      quick ? std::vector<double>{0.01, 0.1} : std::vector<double>{0.01, 0.03, 0.1};
-  std::vector<Mesh> meshes = {{"axisym", 2, cas, 1}, {"axisym", 3, cas, 1}, {"3d", 1, cas, 1}};
+// The meshes of the stability study, each with its list of Ca.
+struct StabilityMesh {
+  std::string model;
+  int level;
+  std::vector<double> cas;
+  int threads;  // cells of one thread run two at a time
+};
+
+std::vector<StabilityMesh> stability_meshes(const std::vector<double>& cas, bool quick) {
+  std::vector<StabilityMesh> meshes = {
+      {"axisym", 2, cas, 1}, {"axisym", 3, cas, 1}, {"3d", 1, cas, 1}};
   // 3D level 3 at one Ca (two threads, about 5 min a stable probe): level 1 is too coarse
   // (an element edge of 0.66 R on a capsule of radius 1.1 R) to show the trend alone.
   if (!quick)
     meshes.insert(meshes.end(), {{"axisym", 4, cas, 1}, {"3d", 2, cas, 1}, {"3d", 3, {0.1}, 2}});
-  const int steps = 200;
-  std::vector<StabilityCell> cells;
-  // The constant of eq. (2.17) measured on the coarser mesh seeds the finer one. Each
-  // cell is kept in cells/, so that an interrupted study resumes.
-  for (const Mesh& mesh : meshes) {
-    double guess = mesh.model == "3d" ? 0.15 : 1.0;
-    for (const StabilityCell& c : cells)
-      if (c.model == mesh.model && c.dt_stable > 0.0) guess = c.dt_stable / (c.dh * c.ca);
-    std::vector<std::future<StabilityCell>> jobs;
-    for (double ca : mesh.cas) {
-      const fs::path cache =
-          out / "cells" /
-          (mesh.model + "_l" + std::to_string(mesh.level) + "_ca" + fmt("%g", ca) + ".json");
-      jobs.push_back(std::async(std::launch::async, stability_cell, mesh.model, mesh.level, ca,
-                                guess, steps, mesh.threads, cache));
-      if (int(jobs.size()) * mesh.threads >= 2) {
-        for (auto& j : jobs) cells.push_back(j.get());
-        jobs.clear();
-      }
-    }
-    for (auto& j : jobs) cells.push_back(j.get());
-    for (auto it = cells.end() - long(mesh.cas.size()); it != cells.end(); ++it)
-      std::printf(
-          "%-6s level %d Ca %-5g dh %.4f: dt_max in [%.3g, %.3g], C = dt/(dh Ca) = "
-          "%.3g (%d runs, %.0f s)\n",
-          it->model.c_str(), it->level, it->ca, it->dh, it->dt_stable, it->dt_unstable,
-          it->dt_stable / (it->dh * it->ca), it->probes, it->seconds);
-    std::fflush(stdout);
+  return meshes;
+}
+
+// The cells of one mesh, two threads in all; the constant of eq. (2.17) measured on the
+// coarser meshes of the same model (in `done`) seeds the bracket. Each cell is kept in
+// cells/, so that an interrupted study resumes.
+std::vector<StabilityCell> stability_mesh(const StabilityMesh& mesh,
+                                          const std::vector<StabilityCell>& done,
+                                          const fs::path& out) {
+  constexpr int steps = 200;
+  double guess = mesh.model == "3d" ? 0.15 : 1.0;
+  for (const StabilityCell& c : done)
+    if (c.model == mesh.model && c.dt_stable > 0.0) guess = c.dt_stable / (c.dh * c.ca);
+  std::vector<std::function<StabilityCell()>> tasks;
+  for (double ca : mesh.cas) {
+    const fs::path cache =
+        out / "cells" /
+        (mesh.model + "_l" + std::to_string(mesh.level) + "_ca" + fmt("%g", ca) + ".json");
+    tasks.push_back([&mesh, ca, guess, cache] {
+      return stability_cell(mesh.model, mesh.level, ca, guess, steps, mesh.threads, cache);
+    });
   }
+  const std::vector<StabilityCell> cells = run_jobs(tasks, std::max(1, 2 / mesh.threads));
+  for (const StabilityCell& c : cells)
+    std::printf(
+        "%-6s level %d Ca %-5g dh %.4f: dt_max in [%.3g, %.3g], C = dt/(dh Ca) = "
+        "%.3g (%d runs, %.0f s)\n",
+        c.model.c_str(), c.level, c.ca, c.dh, c.dt_stable, c.dt_unstable,
+        c.dt_stable / (c.dh * c.ca), c.probes, c.seconds);
+  std::fflush(stdout);
+  return cells;
+}
+
+void write_stability_csv(const std::vector<StabilityCell>& cells, const fs::path& out) {
   std::vector<std::vector<double>> cols(8);
   for (const StabilityCell& c : cells) {
     const double row[] = {
@@ -187,35 +194,43 @@ int stability_study(bool quick, const fs::path& out) {
   common::write_csv(
       out / "stability.csv",
       {"dimension", "mesh_level", "ca", "dh", "dt_stable", "dt_unstable", "c_2_17", "runs"}, cols);
-  std::ostringstream g;
-  g << "# written by capsule study stability; redraw with `gnuplot stability.gp`\n";
-  for (const auto& [term, ext] :
-       {std::pair{"pngcairo size 1100,450 enhanced font 'Sans,11'", "png"},
-        std::pair{"pdfcairo size 7.5in,3.2in enhanced font 'Sans,9'", "pdf"}}) {
-    g << "reset\nset datafile separator ','\nset terminal " << term << "\nset output 'stability."
-      << ext << "'\nset multiplot layout 1,2 title 'Largest stable RK4 step, a / R = 1.1 "
-      << "(eq. 2.17: V{/Symbol D}t / R < C {/Symbol D}h_C Ca)'\nset logscale xy\nset grid\n"
-      << "set key top left\nset xrange [0.005:0.2]\nset xlabel 'Ca'\nset ylabel 'V {/Symbol "
-         "D}t_{max} / R'\nplot ";
-    for (std::size_t m = 0; m < meshes.size(); ++m)
-      g << (m ? ", " : "")
-        << "'stability.csv' skip 1 using ($1 == " << (meshes[m].model == "3d" ? 3 : 2)
-        << " && $2 == " << meshes[m].level << " ? $3 : NaN):5 with linespoints lw 2 pt "
-        << (meshes[m].model == "3d" ? 6 : 7) << " lc rgb '"
-        << level_colour(meshes[m].model, meshes[m].level) << "' title '"
-        << (meshes[m].model == "3d" ? "3D" : "axisym") << " level " << meshes[m].level << "'";
-    g << "\nset xlabel '{/Symbol D}h_C / R'\nset ylabel 'V {/Symbol D}t_{max} / (R {/Symbol D}h_C "
-         "Ca)'\nunset logscale y\nset xrange [0.02:1]\nset yrange [0:1.5]\nset key top "
-         "right\nplot ";
-    for (std::size_t k = 0; k < cas.size(); ++k)
-      for (const int dim : {2, 3})
-        g << (k || dim == 3 ? ", " : "") << "'stability.csv' skip 1 using ($1 == " << dim
-          << " && abs($3 - " << cas[k] << ") < 1e-9 ? $4 : NaN):7 with points pt "
-          << (dim == 3 ? 6 : 7) << " ps 1.5 lc " << k + 1 << " title '"
-          << (dim == 3 ? "3D" : "axisym") << ", Ca = " << cas[k] << "'";
-    g << "\nunset multiplot\nunset output\n";
+}
+
+// stability.{png,pdf}: dt_max against Ca, a curve per mesh; the constant of eq. (2.17)
+// against dh_C, a point set per model and Ca.
+bool draw_stability(const std::vector<StabilityMesh>& meshes, const std::vector<double>& cas,
+                    const fs::path& out) {
+  std::ostringstream steps, constants;
+  for (std::size_t m = 0; m < meshes.size(); ++m) {
+    const bool threed = meshes[m].model == "3d";
+    steps << (m ? ", " : "") << "'stability.csv' skip 1 using ($1 == " << (threed ? 3 : 2)
+          << " && $2 == " << meshes[m].level << " ? $3 : NaN):5 with linespoints lw 2 pt "
+          << (threed ? 6 : 7) << " lc rgb '" << level_colour(meshes[m].model, meshes[m].level)
+          << "' title '" << (threed ? "3D" : "axisym") << " level " << meshes[m].level << "'";
   }
-  const bool plotted = run_gnuplot(out, "stability.gp", g.str());
+  for (std::size_t k = 0; k < cas.size(); ++k)
+    for (const int dim : {2, 3})
+      constants << (k || dim == 3 ? ", " : "") << "'stability.csv' skip 1 using ($1 == " << dim
+                << " && abs($3 - " << cas[k] << ") < 1e-9 ? $4 : NaN):7 with points pt "
+                << (dim == 3 ? 6 : 7) << " ps 1.5 lc " << k + 1 << " title '"
+                << (dim == 3 ? "3D" : "axisym") << ", Ca = " << cas[k] << "'";
+  return render_figures(out, "stability.gp",
+                        "# written by capsule study stability; redraw with `gnuplot stability.gp`",
+                        {{"stability", {{"STEPS", steps.str()}, {"CONSTANTS", constants.str()}}}},
+                        kPairCanvas);
+}
+
+int stability_study(bool quick, const fs::path& out) {
+  const std::vector<double> cas =
+      quick ? std::vector<double>{0.01, 0.1} : std::vector<double>{0.01, 0.03, 0.1};
+  const std::vector<StabilityMesh> meshes = stability_meshes(cas, quick);
+  std::vector<StabilityCell> cells;
+  for (const StabilityMesh& mesh : meshes) {
+    const std::vector<StabilityCell> more = stability_mesh(mesh, cells, out);
+    cells.insert(cells.end(), more.begin(), more.end());
+  }
+  write_stability_csv(cells, out);
+  const bool plotted = draw_stability(meshes, cas, out);
   std::printf("wrote %s%s\n", (out / "stability.csv").string().c_str(),
               plotted ? " and stability.{png,pdf}" : " (gnuplot failed)");
   return 0;
@@ -259,57 +274,63 @@ FilmRun film_run(const fs::path& dir, const common::Scene& s) {
   return f;
 }
 
-int film_study(bool quick, const fs::path& out) {
-  const double ca = 0.02;
-  // Up to the largest a/R the scene validation allows (1.5).
-  const std::vector<double> ratios = quick ? std::vector<double>{0.9, 1.1, 1.3}
-                                           : std::vector<double>{0.9, 1.0, 1.1, 1.2, 1.3, 1.4, 1.5};
-  // The axisymmetric model refines its meridian (levels 2-4). The 3D model refines its
-  // wall at capsule level 2 (element 0.2 -> 0.14 R): the near-singular wall integrals
-  // are what the film strains, and level 1 is no use here (its velocity is 4 % off at
-  // a/R = 0.9, 13 % at 1.0, and at 1.1 a run stalled in the wall quadrature for 10 min).
-  struct Mesh {
-    std::string model;
-    int level;
-    double wall_mesh;
-    double max_ratio;
-  };
-  std::vector<Mesh> meshes = {
+// The meshes of the film study. The axisymmetric model refines its meridian (levels 2-4).
+// The 3D model refines its wall at capsule level 2 (element 0.2 -> 0.14 R): the
+// near-singular wall integrals are what the film strains, and level 1 is no use here (its
+// velocity is 4 % off at a/R = 0.9, 13 % at 1.0, and at 1.1 a run stalled in the wall
+// quadrature for 10 min).
+struct FilmMesh {
+  std::string model;
+  int level;
+  double wall_mesh;
+  double max_ratio;
+};
+
+std::vector<FilmMesh> film_meshes(bool quick) {
+  std::vector<FilmMesh> meshes = {
       {"axisym", 2, 0.0, 9.0}, {"axisym", 3, 0.0, 9.0}, {"axisym", 4, 0.0, 9.0}};
   if (!quick) meshes.insert(meshes.end(), {{"3d", 2, 0.0, 1.1}, {"3d", 2, 0.14, 1.1}});
-  auto name = [](const Mesh& m) {
-    return m.model + "_l" + std::to_string(m.level) +
-           (m.wall_mesh > 0 ? "_wall" + fmt("%g", m.wall_mesh) : std::string());
-  };
-  std::vector<std::future<FilmRun>> jobs;
-  std::vector<FilmRun> runs;
+  return meshes;
+}
+
+std::string film_mesh_name(const FilmMesh& m) {
+  return m.model + "_l" + std::to_string(m.level) +
+         (m.wall_mesh > 0 ? "_wall" + fmt("%g", m.wall_mesh) : std::string());
+}
+
+// Every (a/R, mesh) run, two at a time, in the order ratio by ratio, mesh by mesh.
+std::vector<FilmRun> film_runs(const std::vector<double>& ratios,
+                               const std::vector<FilmMesh>& meshes, double ca,
+                               const fs::path& out) {
+  std::vector<std::function<FilmRun()>> tasks;
   for (double r : ratios)
-    for (const Mesh& m : meshes) {
+    for (const FilmMesh& m : meshes) {
       if (r > m.max_ratio + 1e-9) continue;
       common::Scene s = reference_scene(m.model, m.level, r, ca);
       s.wall_mesh = m.wall_mesh;
-      jobs.push_back(
-          std::async(std::launch::async, film_run, out / ("a" + fmt("%.4g", r)) / name(m), s));
-      if (jobs.size() == 2) {
-        for (auto& j : jobs) runs.push_back(j.get());
-        jobs.clear();
-      }
+      const fs::path dir = out / fmt("a%.4g", r) / film_mesh_name(m);
+      tasks.push_back([dir, s] { return film_run(dir, s); });
     }
-  for (auto& j : jobs) runs.push_back(j.get());
-  // Converged at a/R: the two finest meshes of a model agree on the velocity, and the
-  // finest keeps the volume, within the tolerances of each model's verification tests.
-  struct Verdict {
-    double size_ratio;
-    std::string model;
-    double dv, dvol, film;
-    bool ok;
-  };
+  return run_jobs(tasks, 2);
+}
+
+// Converged at a/R: the two finest meshes of a model agree on the velocity, and the
+// finest keeps the volume, within the tolerances of each model's verification tests.
+struct FilmVerdict {
+  double size_ratio;
+  std::string model;
+  double dv, dvol, film;
+  bool ok;
+};
+
+std::vector<FilmVerdict> film_verdicts(const std::vector<FilmRun>& runs,
+                                       const std::vector<double>& ratios) {
   auto finer = [](const FilmRun& a, const FilmRun& b) {  // a finer than b
     if (a.level != b.level) return a.level > b.level;
     const double wa = a.wall_mesh > 0 ? a.wall_mesh : 1.0, wb = b.wall_mesh > 0 ? b.wall_mesh : 1.0;
     return wa < wb;
   };
-  std::vector<Verdict> verdicts;
+  std::vector<FilmVerdict> verdicts;
   for (double r : ratios)
     for (const std::string model : {"axisym", "3d"}) {
       const FilmRun *fine = nullptr, *coarse = nullptr;
@@ -327,6 +348,10 @@ int film_study(bool quick, const fs::path& out) {
       verdicts.push_back({r, model, dv, dvol, fine->film,
                           fine->outcome == "steady" && dv < tol_v && dvol < tol_vol});
     }
+  return verdicts;
+}
+
+void write_film_csv(const std::vector<FilmRun>& runs, double ca, const fs::path& out) {
   std::vector<std::vector<double>> cols(10);
   for (const FilmRun& f : runs) {
     const double row[] = {f.size_ratio,
@@ -345,10 +370,15 @@ int film_study(bool quick, const fs::path& out) {
                     {"size_ratio", "dimension", "mesh_level", "wall_mesh", "steady", "velocity",
                      "volume", "film", "wall_seconds", "ca"},
                     cols);
+}
+
+// The limit of each model: the largest a/R converged from the smallest up (null if none);
+// prints every verdict on the way.
+nlohmann::json film_limits(const std::vector<FilmVerdict>& verdicts) {
   nlohmann::json limits;
   for (const std::string model : {"axisym", "3d"}) {
     double limit = NAN;
-    for (const Verdict& v : verdicts)
+    for (const FilmVerdict& v : verdicts)
       if (v.model == model) {
         std::printf("%-6s a/R %-4g film %.4f: |dv| %.2e, |dV| %.2e -> %s\n", model.c_str(),
                     v.size_ratio, v.film, v.dv, v.dvol, v.ok ? "converged" : "NOT converged");
@@ -357,41 +387,51 @@ int film_study(bool quick, const fs::path& out) {
       }
     limits[model] = std::isfinite(limit) ? nlohmann::json(limit) : nlohmann::json();
   }
+  return limits;
+}
+
+// film.{png,pdf}: velocity and volume error against a/R, a curve per mesh (steady runs).
+bool draw_film(const std::vector<FilmMesh>& meshes, double ca, const fs::path& out) {
+  auto series = [&](const std::string& column) {
+    std::ostringstream p;
+    for (std::size_t k = 0; k < meshes.size(); ++k) {
+      const FilmMesh& m = meshes[k];
+      p << (k ? ", " : "") << "'film.csv' skip 1 using ($2 == " << (m.model == "3d" ? 3 : 2)
+        << " && $3 == " << m.level << " && abs($4 - " << m.wall_mesh
+        << ") < 1e-9 && $5 == 1 ? $1 : NaN):" << column
+        << " smooth unique with linespoints lw 2 pt " << (m.wall_mesh > 0 ? 6 : 7) << " lc rgb '"
+        << level_colour(m.model, m.level + (m.wall_mesh > 0)) << "' title '"
+        << (m.model == "3d" ? "3D" : "axisym") << " level " << m.level
+        << (m.wall_mesh > 0 ? ", wall " + fmt("%g", m.wall_mesh) : std::string()) << "'";
+    }
+    return p.str();
+  };
+  return render_figures(out, "film.gp",
+                        "# written by capsule study film; redraw with `gnuplot film.gp`",
+                        {{"film",
+                          {{"CA", gnuplot_number(ca)},
+                           {"VELOCITY", series("6")},
+                           {"VOLUME", series("(abs($7 - 1))")}}}},
+                        kPairCanvas);
+}
+
+int film_study(bool quick, const fs::path& out) {
+  const double ca = 0.02;
+  // Up to the largest a/R the scene validation allows (1.5).
+  const std::vector<double> ratios = quick ? std::vector<double>{0.9, 1.1, 1.3}
+                                           : std::vector<double>{0.9, 1.0, 1.1, 1.2, 1.3, 1.4, 1.5};
+  const std::vector<FilmMesh> meshes = film_meshes(quick);
+  const std::vector<FilmRun> runs = film_runs(ratios, meshes, ca, out);
+  write_film_csv(runs, ca, out);
+  const nlohmann::json limits = film_limits(film_verdicts(runs, ratios));
   common::write_text_atomic(out / "film.json", limits.dump(2) + "\n");
-  std::ostringstream g;
-  g << "# written by capsule study film; redraw with `gnuplot film.gp`\n";
-  for (const auto& [term, ext] :
-       {std::pair{"pngcairo size 1100,450 enhanced font 'Sans,11'", "png"},
-        std::pair{"pdfcairo size 7.5in,3.2in enhanced font 'Sans,9'", "pdf"}}) {
-    g << "reset\nset datafile separator ','\nset terminal " << term << "\nset output 'film." << ext
-      << "'\nset multiplot layout 1,2 title 'Thin-film limit, Ca = " << ca
-      << "'\nset grid\nset key top left\nset xlabel 'a / R'\nset ylabel 'velocity v_O / V'\nplot ";
-    auto series = [&](const std::string& column) {
-      std::ostringstream p;
-      for (std::size_t m = 0; m < meshes.size(); ++m)
-        p << (m ? ", " : "")
-          << "'film.csv' skip 1 using ($2 == " << (meshes[m].model == "3d" ? 3 : 2)
-          << " && $3 == " << meshes[m].level << " && abs($4 - " << meshes[m].wall_mesh
-          << ") < 1e-9 && $5 == 1 ? $1 : NaN):" << column
-          << " smooth unique with linespoints lw 2 pt " << (meshes[m].wall_mesh > 0 ? 6 : 7)
-          << " lc rgb '"
-          << level_colour(meshes[m].model, meshes[m].level + (meshes[m].wall_mesh > 0))
-          << "' title '" << (meshes[m].model == "3d" ? "3D" : "axisym") << " level "
-          << meshes[m].level
-          << (meshes[m].wall_mesh > 0 ? ", wall " + fmt("%g", meshes[m].wall_mesh) : std::string())
-          << "'";
-      return p.str();
-    };
-    g << series("6") << "\nset ylabel '|volume - 1|'\nset logscale y\nset format y '10^{%L}'\nplot "
-      << series("(abs($7 - 1))") << "\nunset multiplot\nunset output\n";
-  }
-  const std::string script = g.str();
-  const bool plotted = run_gnuplot(out, "film.gp", script);
-  std::printf(
-      "thin-film limit (largest a/R converged from 0.9 up): axisym %s, 3D %s\nwrote %s%s\n",
-      limits["axisym"].is_null() ? "none" : fmt("%g", limits["axisym"].get<double>()).c_str(),
-      limits["3d"].is_null() ? "none" : fmt("%g", limits["3d"].get<double>()).c_str(),
-      (out / "film.csv").string().c_str(), plotted ? " and film.{png,pdf}" : "");
+  const bool plotted = draw_film(meshes, ca, out);
+  auto limit = [&limits](const char* model) {
+    return limits[model].is_null() ? std::string("none") : fmt("%g", limits[model].get<double>());
+  };
+  std::printf("thin-film limit (largest a/R converged from 0.9 up): axisym %s, 3D %s\nwrote %s%s\n",
+              limit("axisym").c_str(), limit("3d").c_str(), (out / "film.csv").string().c_str(),
+              plotted ? " and film.{png,pdf}" : "");
   return 0;
 }
 
@@ -406,29 +446,10 @@ struct FoldsRow {
   double mode_amplitude = 0, tau2_rms = 0, seconds = 0;
 };
 
-// tau2 along the 3D yz profile, restricted to the axisymmetric compression zone: its sign
-// changes (with a hysteresis of eps, so that round-off about zero does not count) give the
-// wavelength; the z = 0 cross-section gives the dominant azimuthal mode of r(phi).
-FoldsRow fold_metrics(const fs::path& dir, double zone_lo, double zone_hi, double eps) {
-  FoldsRow f;
-  const auto p = read_csv_columns(dir / "profile.csv", 5);
-  int sign = 0;
-  double sum2 = 0.0;
-  int n = 0;
-  for (std::size_t i = 0; i < p[0].size(); ++i) {
-    if (p[0][i] < zone_lo || p[0][i] > zone_hi) continue;
-    if (n > 0 && i > 0)
-      f.zone_arclength += std::hypot(p[1][i] - p[1][i - 1], p[2][i] - p[2][i - 1]);
-    const double t2 = p[4][i];
-    sum2 += t2 * t2, ++n;
-    const int s = t2 > eps ? 1 : (t2 < -eps ? -1 : 0);
-    if (s != 0 && sign != 0 && s != sign) ++f.sign_changes;
-    if (s != 0) sign = s;
-  }
-  f.tau2_rms = n > 0 ? std::sqrt(sum2 / n) : NAN;
-  f.wavelength = f.sign_changes > 0 ? 2.0 * f.zone_arclength / f.sign_changes : NAN;
-  // r(phi) resampled on a uniform grid, then the discrete Fourier amplitudes of modes >= 2.
-  const auto c = read_csv_columns(dir / "cross_section.csv", 2);
+// The dominant azimuthal mode (>= 2) of r(phi) on a z = 0 cross-section and its amplitude:
+// r resampled on a uniform grid in phi, then its discrete Fourier amplitudes.
+void dominant_mode(const fs::path& cross_section_csv, FoldsRow& f) {
+  const auto c = read_csv_columns(cross_section_csv, 2);
   const int m = 512;
   if (c[0].size() > 8) {
     std::vector<std::pair<double, double>> rp;
@@ -457,40 +478,53 @@ FoldsRow fold_metrics(const fs::path& dir, double zone_lo, double zone_hi, doubl
       if (amp > f.mode_amplitude) f.mode_amplitude = amp, f.mode = mode;
     }
   }
+}
+
+// tau2 along the 3D yz profile, restricted to the axisymmetric compression zone: its sign
+// changes (with a hysteresis of eps, so that round-off about zero does not count) give the
+// wavelength; the z = 0 cross-section gives the dominant azimuthal mode of r(phi).
+FoldsRow fold_metrics(const fs::path& dir, double zone_lo, double zone_hi, double eps) {
+  FoldsRow f;
+  const auto p = read_csv_columns(dir / "profile.csv", 5);
+  int sign = 0;
+  double sum2 = 0.0;
+  int n = 0;
+  for (std::size_t i = 0; i < p[0].size(); ++i) {
+    if (p[0][i] < zone_lo || p[0][i] > zone_hi) continue;
+    if (n > 0 && i > 0)
+      f.zone_arclength += std::hypot(p[1][i] - p[1][i - 1], p[2][i] - p[2][i - 1]);
+    const double t2 = p[4][i];
+    sum2 += t2 * t2, ++n;
+    const int s = t2 > eps ? 1 : (t2 < -eps ? -1 : 0);
+    if (s != 0 && sign != 0 && s != sign) ++f.sign_changes;
+    if (s != 0) sign = s;
+  }
+  f.tau2_rms = n > 0 ? std::sqrt(sum2 / n) : NAN;
+  f.wavelength = f.sign_changes > 0 ? 2.0 * f.zone_arclength / f.sign_changes : NAN;
+  dominant_mode(dir / "cross_section.csv", f);
   return f;
 }
 
-int folds_study(bool quick, const fs::path& out) {
-  // The reference case of the paper's figures 5 and 6 (a/R = 1.1, Ca = 0.05).
-  const double ratio = 1.1, ca = 0.05;
-  const std::vector<int> levels = quick ? std::vector<int>{1, 2} : std::vector<int>{2, 3};
-  const nlohmann::json ax = load_or_run(out / "axisym_l3", reference_scene("axisym", 3, ratio, ca));
-  const auto& zones = ax["metrics"]["compression_theta"];
-  if (zones.empty()) {
-    std::fprintf(stderr, "study folds: the axisymmetric run has no compression zone\n");
-    return 1;
-  }
-  const double lo = zones[0][0].get<double>(), hi = zones[0][1].get<double>();
-  // The axisymmetric radius at z = 0, the circle the 3D cross-sections oscillate about.
-  const double r0 = radius_at_z0_csv(out / "axisym_l3" / "profile.csv");
-  std::vector<FoldsRow> rows;
-  for (int level : levels) {
-    common::Scene s = reference_scene("3d", level, ratio, ca);
-    s.threads = 2;
-    const fs::path dir = out / ("threed_l" + std::to_string(level));
-    std::fprintf(stderr, "study folds: 3D level %d ...\n", level);
-    const nlohmann::json j = load_or_run(dir, s);
-    FoldsRow f = fold_metrics(dir, lo, hi, 0.005);
-    f.level = level, f.dh = element_size(s), f.seconds = j.value("wall_seconds", 0.0);
-    std::printf(
-        "3D level %d (dh %.4f R): tau2 over theta/pi [%.3f, %.3f]: %d sign changes "
-        "over %.3f R, wavelength %.4f R = %.2f dh, rms %.3f G_s; z = 0: mode %d, "
-        "amplitude %.4f R (%.0f s)\n",
-        level, f.dh, lo, hi, f.sign_changes, f.zone_arclength, f.wavelength, f.wavelength / f.dh,
-        f.tau2_rms, f.mode, f.mode_amplitude, f.seconds);
-    std::fflush(stdout);
-    rows.push_back(f);
-  }
+// The 3D run at `level`, resumed or run, and its fold metrics in the zone [lo, hi].
+FoldsRow folds_row(int level, double ratio, double ca, double lo, double hi, const fs::path& out) {
+  common::Scene s = reference_scene("3d", level, ratio, ca);
+  s.threads = 2;
+  const fs::path dir = out / ("threed_l" + std::to_string(level));
+  std::fprintf(stderr, "study folds: 3D level %d ...\n", level);
+  const nlohmann::json j = load_or_run(dir, s);
+  FoldsRow f = fold_metrics(dir, lo, hi, 0.005);
+  f.level = level, f.dh = element_size(s), f.seconds = j.value("wall_seconds", 0.0);
+  std::printf(
+      "3D level %d (dh %.4f R): tau2 over theta/pi [%.3f, %.3f]: %d sign changes "
+      "over %.3f R, wavelength %.4f R = %.2f dh, rms %.3f G_s; z = 0: mode %d, "
+      "amplitude %.4f R (%.0f s)\n",
+      level, f.dh, lo, hi, f.sign_changes, f.zone_arclength, f.wavelength, f.wavelength / f.dh,
+      f.tau2_rms, f.mode, f.mode_amplitude, f.seconds);
+  std::fflush(stdout);
+  return f;
+}
+
+void write_folds_csv(const std::vector<FoldsRow>& rows, const fs::path& out) {
   std::vector<std::vector<double>> cols(10);
   for (const FoldsRow& f : rows) {
     const double row[] = {double(f.level),
@@ -510,34 +544,54 @@ int folds_study(bool quick, const fs::path& out) {
       {"mesh_level", "dh", "sign_changes", "zone_arclength", "wavelength", "wavelength_over_dh",
        "cross_mode", "cross_amplitude", "tau2_rms", "wall_seconds"},
       cols);
-  std::ostringstream g;
-  g << "# written by capsule study folds; redraw with `gnuplot folds.gp`\n";
+}
+
+// folds.{png,pdf}: tau2 along theta over the compression zone [lo, hi] and r(phi) at
+// z = 0 about the axisymmetric radius r0, a curve per 3D level.
+bool draw_folds(const std::vector<int>& levels, double ratio, double ca, double lo, double hi,
+                double r0, const fs::path& out) {
   const char* colours[] = {"#c0392b", "#27ae60", "#8e44ad"};
-  for (const auto& [term, ext] :
-       {std::pair{"pngcairo size 1100,450 enhanced font 'Sans,11'", "png"},
-        std::pair{"pdfcairo size 7.5in,3.2in enhanced font 'Sans,9'", "pdf"}}) {
-    g << "reset\nset datafile separator ','\nset terminal " << term << "\nset output 'folds." << ext
-      << "'\nset multiplot layout 1,2 title 'Hoop tension in the compression zone, a / R = "
-      << ratio << ", Ca = " << ca << "'\nset grid\nset key bottom left\n"
-      << "set object 1 rect from " << lo << ", graph 0 to " << hi
-      << ", graph 1 fc rgb '#dddddd' fs solid 0.5 behind\nset xlabel '{/Symbol q} / {/Symbol p}'\n"
-      << "set ylabel '{/Symbol t}_2 / G_s'\nset xrange [0:1]\nplot 'axisym_l3/profile.csv' skip 1 "
-         "using 1:5 with lines lw 3 lc rgb '#1f4e9c' title 'axisymmetric, level 3'";
-    for (std::size_t k = 0; k < levels.size(); ++k)
-      g << ", 'threed_l" << levels[k] << "/profile.csv' skip 1 using 1:5 with lines lw 1.5 lc rgb '"
-        << colours[k % 3] << "' title '3D, level " << levels[k] << "'";
-    g << "\nunset object 1\nset xlabel '{/Symbol f} / {/Symbol p} (z = 0)'\nset ylabel 'r / R'\n"
-         "set xrange [-1:1]\nset yrange [0.7:0.97]\nset key top center horizontal\nplot "
-      << (std::isfinite(r0) ? r0 : 0.0)
-      << " with lines lw 3 lc rgb '#1f4e9c' title 'axisymmetric, level 3'";
-    for (std::size_t k = 0; k < levels.size(); ++k)
-      g << ", 'threed_l" << levels[k]
-        << "/cross_section.csv' skip 1 using (atan2($2, $1) / pi):(sqrt($1**2 + $2**2)) with "
-           "lines lw 1.5 lc rgb '"
-        << colours[k % 3] << "' title '3D, level " << levels[k] << "'";
-    g << "\nunset multiplot\nunset output\n";
+  std::ostringstream tensions, sections;
+  for (std::size_t k = 0; k < levels.size(); ++k) {
+    tensions << ", 'threed_l" << levels[k]
+             << "/profile.csv' skip 1 using 1:5 with lines lw 1.5 lc rgb '" << colours[k % 3]
+             << "' title '3D, level " << levels[k] << "'";
+    sections << ", 'threed_l" << levels[k]
+             << "/cross_section.csv' skip 1 using (atan2($2, $1) / pi):(sqrt($1**2 + $2**2)) "
+                "with lines lw 1.5 lc rgb '"
+             << colours[k % 3] << "' title '3D, level " << levels[k] << "'";
   }
-  const bool plotted = run_gnuplot(out, "folds.gp", g.str());
+  return render_figures(out, "folds.gp",
+                        "# written by capsule study folds; redraw with `gnuplot folds.gp`",
+                        {{"folds",
+                          {{"SIZE_RATIO", gnuplot_number(ratio)},
+                           {"CA", gnuplot_number(ca)},
+                           {"ZONE_LO", gnuplot_number(lo)},
+                           {"ZONE_HI", gnuplot_number(hi)},
+                           {"RADIUS", gnuplot_number(std::isfinite(r0) ? r0 : 0.0)},
+                           {"TENSIONS", tensions.str()},
+                           {"SECTIONS", sections.str()}}}},
+                        kPairCanvas);
+}
+
+int folds_study(bool quick, const fs::path& out) {
+  // The reference case of the paper's figures 5 and 6 (a/R = 1.1, Ca = 0.05).
+  const double ratio = 1.1, ca = 0.05;
+  const std::vector<int> levels = quick ? std::vector<int>{1, 2} : std::vector<int>{2, 3};
+  const nlohmann::json ax = load_or_run(out / "axisym_l3", reference_scene("axisym", 3, ratio, ca));
+  const auto& zones = ax["metrics"]["compression_theta"];
+  if (zones.empty()) {
+    std::fprintf(stderr, "study folds: the axisymmetric run has no compression zone\n");
+    return 1;
+  }
+  const double lo = zones[0][0].get<double>(), hi = zones[0][1].get<double>();
+  // The axisymmetric radius at z = 0, the circle the 3D cross-sections oscillate about.
+  const double r0 = radius_at_z0_csv(out / "axisym_l3" / "profile.csv");
+  // One level at a time: each 3D run takes both cores.
+  std::vector<FoldsRow> rows;
+  for (int level : levels) rows.push_back(folds_row(level, ratio, ca, lo, hi, out));
+  write_folds_csv(rows, out);
+  const bool plotted = draw_folds(levels, ratio, ca, lo, hi, r0, out);
   std::printf("wrote %s%s\n", (out / "folds.csv").string().c_str(),
               plotted ? " and folds.{png,pdf}" : " (gnuplot failed)");
   return 0;
