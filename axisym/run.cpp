@@ -15,12 +15,12 @@ int elements_for_level(int level) {
 
 ModelOptions model_options(const common::Scene& s) {
   ModelOptions o;
-  o.scene = s.scene == "entrance"    ? SceneKind::Entrance
-            : s.scene == "extension" ? SceneKind::Extension
-                                     : SceneKind::Pore;
+  o.scene = s.scene == common::SceneKind::Entrance    ? SceneKind::Entrance
+            : s.scene == common::SceneKind::Extension ? SceneKind::Extension
+                                                      : SceneKind::Pore;
   o.a = s.size_ratio;
   o.ca = s.ca;
-  o.law.kind = s.law == "skalak" ? common::LawKind::Skalak : common::LawKind::NeoHookean;
+  o.law.kind = s.law;
   o.law.skalak_c = s.skalak_c;
   o.elements = elements_for_level(s.mesh);
   o.entrance_b = s.entrance_b;
@@ -161,7 +161,7 @@ common::RunResult run(const common::Scene& s, const RunControl& control,
 
   common::RunResult res;
   res.scene = s;
-  res.model = "axisym";
+  res.model = common::ModelKind::Axisym;
   res.threads = 1;
   res.capsule_nodes = model.meridian().nodes();
   res.capsule_elements = model.meridian().elements();

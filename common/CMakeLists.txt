@@ -3,8 +3,8 @@ add_library(capsule_common
   convergence.cpp run_output.cpp checkpoint.cpp driver.cpp)
 target_include_directories(capsule_common PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(capsule_common
-  PUBLIC Eigen3::Eigen Boost::headers
-  PRIVATE HDF5::HDF5 nlohmann_json::nlohmann_json
+  PUBLIC Eigen3::Eigen Boost::headers nlohmann_json::nlohmann_json
+  PRIVATE HDF5::HDF5
   SUNDIALS::cvode SUNDIALS::arkode SUNDIALS::nvecserial SUNDIALS::sunmatrixdense
   SUNDIALS::sunlinsoldense)
 target_compile_definitions(capsule_common PRIVATE CAPSULE_VERSION="${CAPSULE_GIT_VERSION}")

@@ -230,139 +230,181 @@ class LiveFiles {
   std::FILE* file_ = nullptr;
 };
 
+// One run of the driver: the loop of drive() and the steps it is made of.
+class DriverRun {
+ public:
+  DriverRun(Dynamics& m, const Integration& how, const RunControl& control,
+            const std::string& scene_json, const Checkpoint* from)
+      : m_(m),
+        how_(how),
+        control_(control),
+        scene_json_(scene_json),
+        n_(m.state_size()),
+        wall_before_(from ? from->wall_seconds : 0.0),
+        t_(from ? from->t : 0.0),
+        t_start_(t_),
+        // The restart schedule is part of the trajectory: a resumed run keeps the checkpoint's.
+        restart_steps_(from ? from->restart_steps : how.restart_steps),
+        steps_before_(from ? from->steps : 0),
+        rhs_before_(from ? from->rhs : 0),
+        integ_(m, how, t_, start_state(m, from), from ? from->h : 0.0),
+        detector_(control.criteria),
+        snapshot_every_(
+            control.snapshot_interval > 0
+                ? std::max(1L, std::lround(control.snapshot_interval / control.sample_interval))
+                : 0) {
+    if (from) replay(*from);
+    files_.emplace(control.folder, res_.history);
+  }
+
+  DriverResult run(bool fresh) {
+    if (fresh) {
+      outcome_ = sample();
+      if (snapshot_every_) snapshot();
+      samples_ = 1;
+    }
+    status("running");
+    while (!outcome_ && t_ < how_.t_end - 1e-12) {
+      const int flag = integ_.advance(std::min(how_.t_end, t_ + control_.sample_interval), t_);
+      if (flag < 0) {
+        outcome_ = Outcome::Diverged;
+        res_.note = "integrator failed (flag " + std::to_string(flag) + "): " + integ_.message();
+        break;
+      }
+      outcome_ = sample();
+      ++samples_;
+      if (!outcome_ && snapshot_every_ && (samples_ - 1) % snapshot_every_ == 0) snapshot();
+      if (!outcome_ && restart_steps_ > 0 && integ_.steps() >= restart_steps_) restart();
+      report();
+    }
+    res_.outcome = outcome_.value_or(Outcome::TimeLimit);
+    res_.time = t_;
+    res_.steps = total_steps();
+    res_.rhs_evaluations = total_rhs();
+    res_.state.assign(integ_.y(), integ_.y() + n_);
+    res_.wall_seconds = wall_before_ + seconds_since(start_);
+    status(std::string(outcome_name(res_.outcome)));
+    return std::move(res_);
+  }
+
+ private:
+  static std::vector<double> start_state(const Dynamics& m, const Checkpoint* from) {
+    std::vector<double> y0 = from ? from->y : m.initial_state();
+    if (static_cast<int>(y0.size()) != m.state_size())
+      throw std::runtime_error("the checkpoint's state does not match the model's mesh");
+    return y0;
+  }
+
+  // A resumed run: the detector sees again the samples it saw before the checkpoint.
+  void replay(const Checkpoint& from) {
+    res_.history = from.history;
+    counted_ = from.counted;
+    for (std::size_t i = 0; i < res_.history.t.size(); ++i)
+      if (counted_[i])
+        detector_.add({res_.history.t[i], res_.history.area[i], res_.history.volume[i],
+                       res_.history.length[i], true});
+    samples_ = static_cast<long>(res_.history.t.size());
+    res_.snapshots = from.snapshots;
+    res_.checkpoints = from.written;
+  }
+
+  std::optional<Outcome> sample() {
+    const std::optional<SampleValues> v = m_.sample(integ_.y());
+    // Only finite samples enter the history, so no output ever holds a NaN.
+    if (!v || !std::isfinite(v->area) || !std::isfinite(v->volume) || !std::isfinite(v->length))
+      return Outcome::Diverged;
+    History& h = res_.history;
+    h.t.push_back(t_), h.area.push_back(v->area), h.volume.push_back(v->volume);
+    h.length.push_back(v->length), h.axial_length.push_back(v->axial_length);
+    h.velocity.push_back(v->velocity), h.pressure_drop.push_back(v->pressure_drop);
+    files_->append(h);
+    counted_.push_back(m_.counts_for_outcome());
+    if (!counted_.back()) return std::nullopt;
+    detector_.add({t_, v->area, v->volume, v->length, true});
+    return detector_.check();
+  }
+
+  void snapshot() { res_.snapshots.push_back({t_, {integ_.y(), integ_.y() + n_}}); }
+
+  // A restart at a sample time: the interpolated state and the next step size are all the
+  // integrator carries over, so a resumed run can do exactly the same.
+  void restart() {
+    const double h = integ_.next_step();
+    steps_before_ += integ_.steps();
+    integ_.restart(t_, h);
+    if (control_.folder.empty()) return;
+    Checkpoint cp;
+    cp.scene_json = scene_json_;
+    cp.t = t_, cp.h = h, cp.steps = steps_before_, cp.rhs = total_rhs();
+    cp.restart_steps = restart_steps_, cp.written = ++res_.checkpoints;
+    cp.wall_seconds = wall_before_ + seconds_since(start_);
+    cp.y.assign(integ_.y(), integ_.y() + n_);
+    cp.history = res_.history;
+    cp.counted = counted_;
+    cp.snapshots = res_.snapshots;
+    write_checkpoint(control_.folder, cp);
+    status("running");
+    if (control_.kill_after_checkpoints > 0 && res_.checkpoints >= control_.kill_after_checkpoints)
+      std::raise(SIGKILL);
+  }
+
+  // status.json about every second, a progress line about every 2 s.
+  void report() {
+    const auto now = Clock::now();
+    if (now - last_status_ > std::chrono::seconds(1)) last_status_ = now, status("running");
+    if (!control_.progress || now - last_report_ <= std::chrono::seconds(2)) return;
+    last_report_ = now;
+    const History& h = res_.history;
+    char line[200];
+    std::snprintf(line, sizeof line,
+                  "%s: t = %.2f / %g, area change %+.2e, L = %.4f, %ld steps, %ld rhs, %d "
+                  "checkpoints, %.0f s",
+                  how_.label.c_str(), t_, how_.t_end, h.area.empty() ? 0.0 : h.area.back() - 1.0,
+                  h.length.empty() ? 0.0 : h.length.back(), total_steps(), total_rhs(),
+                  res_.checkpoints, wall_before_ + seconds_since(start_));
+    control_.progress(line);
+  }
+
+  void status(const std::string& state) {
+    const double wall = seconds_since(start_);
+    files_->status(state, t_, how_.t_end, total_steps(), total_rhs(), wall_before_ + wall,
+                   res_.checkpoints, t_ > t_start_ ? wall / (t_ - t_start_) : NAN);
+  }
+
+  // Steps and rhs evaluations of the segments before the last restart count too (the
+  // integrator's own counters start again at every restart).
+  long total_steps() const { return steps_before_ + integ_.steps(); }
+  long total_rhs() const { return rhs_before_ + m_.rhs_evaluations(); }
+
+  Dynamics& m_;
+  const Integration& how_;
+  const RunControl& control_;
+  const std::string& scene_json_;
+  const int n_;
+  const Clock::time_point start_ = Clock::now();
+  const double wall_before_;
+  double t_;
+  const double t_start_;
+  const int restart_steps_;
+  long steps_before_;
+  const long rhs_before_;
+  Integrator integ_;
+  OutcomeDetector detector_;
+  const long snapshot_every_;
+  std::optional<LiveFiles> files_;
+  DriverResult res_;
+  std::vector<char> counted_;
+  std::optional<Outcome> outcome_;
+  long samples_ = 0;
+  Clock::time_point last_status_ = start_, last_report_ = start_;
+};
+
 }  // namespace
 
 DriverResult drive(Dynamics& m, const Integration& how, const RunControl& control,
                    const std::string& scene_json, const Checkpoint* from) {
-  const auto start = Clock::now();
-  const double wall_before = from ? from->wall_seconds : 0.0;
-  const int n = m.state_size();
-  DriverResult res;
-  double t = from ? from->t : 0.0;
-  const double t_start = t;
-  const std::vector<double> y0 = from ? from->y : m.initial_state();
-  if (static_cast<int>(y0.size()) != n)
-    throw std::runtime_error("the checkpoint's state does not match the model's mesh");
-  Integrator integ(m, how, t, y0, from ? from->h : 0.0);
-  // The restart schedule is part of the trajectory: a resumed run keeps the checkpoint's.
-  const int restart_steps = from ? from->restart_steps : how.restart_steps;
-
-  // Steps and rhs evaluations of the segments before the last restart (the integrator's
-  // own counters start again at every restart).
-  long steps_before = from ? from->steps : 0;
-  const long rhs_before = from ? from->rhs : 0;
-  OutcomeDetector detector(control.criteria);
-  std::vector<char> counted;
-  std::optional<Outcome> outcome;
-
-  auto sample = [&]() -> std::optional<Outcome> {
-    const std::optional<SampleValues> v = m.sample(integ.y());
-    // Only finite samples enter the history, so no output ever holds a NaN.
-    if (!v || !std::isfinite(v->area) || !std::isfinite(v->volume) || !std::isfinite(v->length))
-      return Outcome::Diverged;
-    History& h = res.history;
-    h.t.push_back(t), h.area.push_back(v->area), h.volume.push_back(v->volume);
-    h.length.push_back(v->length), h.axial_length.push_back(v->axial_length);
-    h.velocity.push_back(v->velocity), h.pressure_drop.push_back(v->pressure_drop);
-    counted.push_back(m.counts_for_outcome());
-    if (!counted.back()) return std::nullopt;
-    detector.add({t, v->area, v->volume, v->length, true});
-    return detector.check();
-  };
-  const long snapshot_every =
-      control.snapshot_interval > 0
-          ? std::max(1L, std::lround(control.snapshot_interval / control.sample_interval))
-          : 0;
-  auto snapshot = [&]() { res.snapshots.push_back({t, {integ.y(), integ.y() + n}}); };
-
-  long samples = 0;
-  if (from) {
-    // Replay the recorded samples through the detector: it sees what it saw before.
-    res.history = from->history;
-    counted = from->counted;
-    for (std::size_t i = 0; i < res.history.t.size(); ++i)
-      if (counted[i])
-        detector.add({res.history.t[i], res.history.area[i], res.history.volume[i],
-                      res.history.length[i], true});
-    samples = static_cast<long>(res.history.t.size());
-    res.snapshots = from->snapshots;
-    res.checkpoints = from->written;
-  }
-  LiveFiles files(control.folder, res.history);
-  auto total_steps = [&] { return steps_before + integ.steps(); };
-  auto total_rhs = [&] { return rhs_before + m.rhs_evaluations(); };
-  auto status = [&](const std::string& state) {
-    const double wall = seconds_since(start);
-    files.status(state, t, how.t_end, total_steps(), total_rhs(), wall_before + wall,
-                 res.checkpoints, t > t_start ? wall / (t - t_start) : NAN);
-  };
-  if (!from) {
-    outcome = sample();
-    if (!res.history.t.empty()) files.append(res.history);
-    if (snapshot_every) snapshot();
-    samples = 1;
-  }
-  status("running");
-
-  auto last_report = start, last_status = start;
-  while (!outcome && t < how.t_end - 1e-12) {
-    const double tout = std::min(how.t_end, t + control.sample_interval);
-    const int flag = integ.advance(tout, t);
-    if (flag < 0) {
-      outcome = Outcome::Diverged;
-      res.note = "integrator failed (flag " + std::to_string(flag) + "): " + integ.message();
-      break;
-    }
-    const std::size_t before = res.history.t.size();
-    outcome = sample();
-    if (res.history.t.size() > before) files.append(res.history);
-    ++samples;
-    if (!outcome && snapshot_every && (samples - 1) % snapshot_every == 0) snapshot();
-    if (!outcome && restart_steps > 0 && integ.steps() >= restart_steps) {
-      // A restart at a sample time: the interpolated state and the next step size are all
-      // the integrator carries over, so a resumed run can do exactly the same.
-      const double h = integ.next_step();
-      steps_before += integ.steps();
-      integ.restart(t, h);
-      if (!control.folder.empty()) {
-        Checkpoint cp;
-        cp.scene_json = scene_json;
-        cp.t = t, cp.h = h, cp.steps = steps_before, cp.rhs = total_rhs();
-        cp.restart_steps = restart_steps, cp.written = ++res.checkpoints;
-        cp.wall_seconds = wall_before + seconds_since(start);
-        cp.y.assign(integ.y(), integ.y() + n);
-        cp.history = res.history;
-        cp.counted = counted;
-        cp.snapshots = res.snapshots;
-        write_checkpoint(control.folder, cp);
-        status("running");
-        if (control.kill_after_checkpoints > 0 && res.checkpoints >= control.kill_after_checkpoints)
-          std::raise(SIGKILL);
-      }
-    }
-    const auto now = Clock::now();
-    if (now - last_status > std::chrono::seconds(1)) last_status = now, status("running");
-    if (control.progress && now - last_report > std::chrono::seconds(2)) {
-      last_report = now;
-      const History& hh = res.history;
-      char line[200];
-      std::snprintf(line, sizeof line,
-                    "%s: t = %.2f / %g, area change %+.2e, L = %.4f, %ld steps, %ld rhs, %d "
-                    "checkpoints, %.0f s",
-                    how.label.c_str(), t, how.t_end, hh.area.empty() ? 0.0 : hh.area.back() - 1.0,
-                    hh.length.empty() ? 0.0 : hh.length.back(), total_steps(), total_rhs(),
-                    res.checkpoints, wall_before + seconds_since(start));
-      control.progress(line);
-    }
-  }
-  res.outcome = outcome.value_or(Outcome::TimeLimit);
-  res.time = t;
-  res.steps = total_steps();
-  res.rhs_evaluations = total_rhs();
-  res.state.assign(integ.y(), integ.y() + n);
-  res.wall_seconds = wall_before + seconds_since(start);
-  status(std::string(outcome_name(res.outcome)));
-  return res;
+  DriverRun run(m, how, control, scene_json, from);
+  return run.run(from == nullptr);
 }
 
 void fill_from_driver(RunResult& r, DriverResult&& d) {

@@ -26,14 +26,14 @@ nlohmann::json summary(const RunResult& r) {
   const Scene& s = r.scene;
   const ProfileMetrics& m = r.metrics;
   nlohmann::json j;
-  j["model"] = r.model;
+  j["model"] = name(r.model);
   if (!r.model_reason.empty()) j["model_reason"] = r.model_reason;
-  j["pore"] = s.pore;
-  j["scene"] = s.scene;
+  j["pore"] = name(s.pore);
+  j["scene"] = name(s.scene);
   j["size_ratio"] = s.size_ratio;
   j["ca"] = s.ca;
-  j["law"] = s.law;
-  if (s.law == "skalak") j["skalak_c"] = s.skalak_c;
+  j["law"] = name(s.law);
+  if (s.law == LawKind::Skalak) j["skalak_c"] = s.skalak_c;
   j["mesh_level"] = s.mesh;
   j["outcome"] = std::string(outcome_name(r.outcome));
   j["time"] = number(r.time);
@@ -82,10 +82,10 @@ void write_run(const RunResult& r, const std::filesystem::path& dir) {
             {finite_or_zero(p.theta_over_pi), finite_or_zero(p.y), finite_or_zero(p.z),
              finite_or_zero(p.tau1), finite_or_zero(p.tau2)});
 
-  std::map<std::string, H5Attribute> attrs{{"model", r.model},
-                                           {"pore", r.scene.pore},
-                                           {"scene", r.scene.scene},
-                                           {"law", r.scene.law},
+  std::map<std::string, H5Attribute> attrs{{"model", std::string(name(r.model))},
+                                           {"pore", std::string(name(r.scene.pore))},
+                                           {"scene", std::string(name(r.scene.scene))},
+                                           {"law", std::string(name(r.scene.law))},
                                            {"size_ratio", r.scene.size_ratio},
                                            {"ca", r.scene.ca},
                                            {"mesh_level", static_cast<long>(r.scene.mesh)},

@@ -30,7 +30,7 @@ struct History {
 
 struct RunResult {
   Scene scene;
-  std::string model;  // the model that ran: "axisym" or "3d"
+  ModelKind model = ModelKind::Axisym;  // the model that ran (never Auto)
   std::string model_reason;
   Outcome outcome = Outcome::TimeLimit;
   double time = 0;

@@ -22,10 +22,29 @@ std::string format_value(double v) {
   return os.str();
 }
 
-bool one_of(const std::string& v, std::initializer_list<std::string_view> names) {
-  for (std::string_view n : names)
-    if (v == n) return true;
-  return false;
+// The one table per enum of the names users type.
+template <class E>
+using Names = std::initializer_list<std::pair<E, std::string_view>>;
+const Names<ModelKind> kModels = {
+    {ModelKind::Axisym, "axisym"}, {ModelKind::ThreeD, "3d"}, {ModelKind::Auto, "auto"}};
+const Names<PoreKind> kPores = {{PoreKind::Circle, "circle"}, {PoreKind::Square, "square"}};
+const Names<SceneKind> kScenes = {{SceneKind::Pore, "pore"},
+                                  {SceneKind::Entrance, "entrance"},
+                                  {SceneKind::Shear, "shear"},
+                                  {SceneKind::Extension, "extension"}};
+const Names<LawKind> kLaws = {{LawKind::NeoHookean, "neo-hookean"}, {LawKind::Skalak, "skalak"}};
+
+template <class E>
+std::string_view name_in(Names<E> names, E e) {
+  for (const auto& [v, n] : names)
+    if (v == e) return n;
+  return "?";
+}
+template <class E>
+std::optional<E> parse_in(Names<E> names, std::string_view text) {
+  for (const auto& [v, n] : names)
+    if (n == text) return v;
+  return std::nullopt;
 }
 
 // Finite and in (lo, hi].
@@ -40,6 +59,63 @@ std::string_view strip_plus(std::string_view s) {
 }
 
 }  // namespace
+
+std::string_view name(ModelKind m) {
+  return name_in(kModels, m);
+}
+std::string_view name(PoreKind p) {
+  return name_in(kPores, p);
+}
+std::string_view name(SceneKind s) {
+  return name_in(kScenes, s);
+}
+std::string_view name(LawKind l) {
+  return name_in(kLaws, l);
+}
+std::optional<ModelKind> parse_model(std::string_view text) {
+  return parse_in(kModels, text);
+}
+std::optional<PoreKind> parse_pore(std::string_view text) {
+  return parse_in(kPores, text);
+}
+std::optional<SceneKind> parse_scene(std::string_view text) {
+  return parse_in(kScenes, text);
+}
+std::optional<LawKind> parse_law(std::string_view text) {
+  return parse_in(kLaws, text);
+}
+
+// In JSON (checkpoints) the enums are their names, as on the command line; an unknown name
+// is an error (nlohmann's enum macro would silently take the first value).
+template <class E>
+E parsed_or_throw(std::optional<E> e, const nlohmann::json& j) {
+  if (!e) throw nlohmann::json::other_error::create(501, "unknown name " + j.dump(), &j);
+  return *e;
+}
+void to_json(nlohmann::json& j, ModelKind e) {
+  j = name(e);
+}
+void to_json(nlohmann::json& j, PoreKind e) {
+  j = name(e);
+}
+void to_json(nlohmann::json& j, SceneKind e) {
+  j = name(e);
+}
+void to_json(nlohmann::json& j, LawKind e) {
+  j = name(e);
+}
+void from_json(const nlohmann::json& j, ModelKind& e) {
+  e = parsed_or_throw(parse_model(j.get<std::string>()), j);
+}
+void from_json(const nlohmann::json& j, PoreKind& e) {
+  e = parsed_or_throw(parse_pore(j.get<std::string>()), j);
+}
+void from_json(const nlohmann::json& j, SceneKind& e) {
+  e = parsed_or_throw(parse_scene(j.get<std::string>()), j);
+}
+void from_json(const nlohmann::json& j, LawKind& e) {
+  e = parsed_or_throw(parse_law(j.get<std::string>()), j);
+}
 
 // The persisted fields (all but the output folder and --quiet), listed once for both ways.
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(Scene, model, pore, scene, law, skalak_c, size_ratio, ca, mesh,
@@ -63,12 +139,6 @@ std::string ValidationError::message() const {
 
 std::optional<ValidationError> validate(const Scene& s) {
   using E = ValidationError;
-  if (!one_of(s.model, {"axisym", "3d", "auto"})) return E{"--model", s.model, "axisym, 3d, auto"};
-  if (!one_of(s.pore, {"circle", "square"})) return E{"--pore", s.pore, "circle, square"};
-  if (!one_of(s.scene, {"pore", "entrance", "shear", "extension"}))
-    return E{"--scene", s.scene, "pore, entrance, shear, extension"};
-  if (!one_of(s.law, {"neo-hookean", "skalak"})) return E{"--law", s.law, "neo-hookean, skalak"};
-
   if (!in_open_closed(s.size_ratio, 0.0, 1.5))
     return E{"--size-ratio", format_value(s.size_ratio), "a number in (0, 1.5]"};
   if (!in_open_closed(s.ca, 0.0, 10.0)) return E{"--ca", format_value(s.ca), "a number in (0, 10]"};
@@ -91,16 +161,17 @@ std::optional<ValidationError> validate(const Scene& s) {
     return E{"--steady-tol", format_value(s.steady_tol), "a number in (0, 0.1]"};
 
   // Combinations a model cannot run.
-  if (s.pore == "square" && s.model == "axisym")
-    return E{"--pore", s.pore,
+  const bool square = s.pore == PoreKind::Square;
+  if (square && s.model == ModelKind::Axisym)
+    return E{"--pore", "square",
              "circle (the axisymmetric model has no square pore; use --model 3d)"};
-  if (s.pore == "square" && s.scene == "entrance")
-    return E{"--pore", s.pore, "circle (the entrance scene is a hyperboloid of revolution)"};
-  if (s.scene == "shear" && s.model == "axisym")
-    return E{"--scene", s.scene,
+  if (square && s.scene == SceneKind::Entrance)
+    return E{"--pore", "square", "circle (the entrance scene is a hyperboloid of revolution)"};
+  if (s.scene == SceneKind::Shear && s.model == ModelKind::Axisym)
+    return E{"--scene", "shear",
              "pore, entrance, extension (shear is not axisymmetric; use --model 3d)"};
-  if (s.scene == "entrance" && s.model == "3d")
-    return E{"--scene", s.scene,
+  if (s.scene == SceneKind::Entrance && s.model == ModelKind::ThreeD)
+    return E{"--scene", "entrance",
              "pore, shear, extension (the 3D model has no entrance scene; use --model axisym)"};
   return std::nullopt;
 }

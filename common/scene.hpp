@@ -4,14 +4,43 @@
 
 #include <optional>
 #include <string>
+#include <string_view>
+
+#include <nlohmann/json_fwd.hpp>
+
+#include "common/constitutive.hpp"
 
 namespace capsule::common {
 
+// Enums inside, strings at the edge (STYLE rule 15): the names below are the only place
+// where these choices meet text (CLI, case files, JSON).
+enum class ModelKind { Axisym, ThreeD, Auto };
+enum class PoreKind { Circle, Square };
+enum class SceneKind { Pore, Entrance, Shear, Extension };
+
+std::string_view name(ModelKind m);  // axisym | 3d | auto
+std::string_view name(PoreKind p);   // circle | square
+std::string_view name(SceneKind s);  // pore | entrance | shear | extension
+std::string_view name(LawKind l);    // neo-hookean | skalak
+std::optional<ModelKind> parse_model(std::string_view text);
+std::optional<PoreKind> parse_pore(std::string_view text);
+std::optional<SceneKind> parse_scene(std::string_view text);
+std::optional<LawKind> parse_law(std::string_view text);
+// JSON as the names above; from_json throws on an unknown name.
+void to_json(nlohmann::json& j, ModelKind e);
+void to_json(nlohmann::json& j, PoreKind e);
+void to_json(nlohmann::json& j, SceneKind e);
+void to_json(nlohmann::json& j, LawKind e);
+void from_json(const nlohmann::json& j, ModelKind& e);
+void from_json(const nlohmann::json& j, PoreKind& e);
+void from_json(const nlohmann::json& j, SceneKind& e);
+void from_json(const nlohmann::json& j, LawKind& e);
+
 struct Scene {
-  std::string model = "axisym";  // axisym | 3d | auto
-  std::string pore = "circle";   // circle | square
-  std::string scene = "pore";    // pore | entrance | shear | extension
-  std::string law = "neo-hookean";
+  ModelKind model = ModelKind::Axisym;
+  PoreKind pore = PoreKind::Circle;
+  SceneKind scene = SceneKind::Pore;
+  LawKind law = LawKind::NeoHookean;
   double skalak_c = 1.0;
   double size_ratio = 1.1;  // a / ell
   double ca = 0.05;         // mu V / G_s (or mu rate a / G_s unbounded)

@@ -60,7 +60,7 @@ void bench_threed_pore(bool quick) {
   omp_set_num_threads(2);
   for (int level = 2; level <= (quick ? 2 : 3); ++level) {
     common::Scene s;
-    s.model = "3d";
+    s.model = common::ModelKind::ThreeD;
     s.mesh = level;
     s.threads = 2;
     auto t0 = clock_type::now();

@@ -39,9 +39,10 @@ fs::path probe_dir(const fs::path& out, double ca) {
 
 // A probe folder belongs to this search only if it ran the same case.
 bool same_case(const nlohmann::json& s, const common::Scene& base, bool threed) {
-  return s.value("model", "") == (threed ? "3d" : "axisym") && s.value("pore", "") == base.pore &&
-         s.value("scene", "") == base.scene && s.value("law", "") == base.law &&
-         s.value("mesh_level", -1) == base.mesh &&
+  return s.value("model", "") == (threed ? "3d" : "axisym") &&
+         s.value("pore", "") == common::name(base.pore) &&
+         s.value("scene", "") == common::name(base.scene) &&
+         s.value("law", "") == common::name(base.law) && s.value("mesh_level", -1) == base.mesh &&
          std::abs(s.value("size_ratio", kNaN) - base.size_ratio) < 1e-12;
 }
 
@@ -66,7 +67,7 @@ nlohmann::json camax_search(const common::Scene& given, const CamaxOptions& o,
                             const fs::path& out) {
   common::Scene base = given;
   resolve_model(base);
-  const bool threed = base.model == "3d";
+  const bool threed = base.model == common::ModelKind::ThreeD;
   std::vector<Probe> probes;
   // Outcomes already in the folder (an interrupted search, or runs made by hand).
   std::error_code ec;

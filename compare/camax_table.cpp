@@ -137,7 +137,7 @@ int camax_table_command(const common::Scene& given, const std::vector<double>& r
                         const std::vector<int>& levels, double tol, const fs::path& out) {
   fs::create_directories(out);
   common::Scene base = given;
-  base.pore = "circle", base.scene = "pore";
+  base.pore = common::PoreKind::Circle, base.scene = common::SceneKind::Pore;
   std::map<double, double> ax_mid;
   auto report = [&](const nlohmann::json& j) {
     const bool ok = j["ca_steady"].is_number() && j["ca_unsteady"].is_number();
@@ -154,7 +154,7 @@ int camax_table_command(const common::Scene& given, const std::vector<double>& r
   // is about 1.1 x.
   for (double r : ratios) {
     common::Scene s = base;
-    s.model = "axisym", s.mesh = 3, s.size_ratio = r;
+    s.model = common::ModelKind::Axisym, s.mesh = 3, s.size_ratio = r;
     CamaxOptions o;
     o.tol = std::min(tol, 0.01);
     ax_mid[r] = report(camax_search(s, o, ratio_dir(out, r) / "axisym"));
@@ -162,7 +162,7 @@ int camax_table_command(const common::Scene& given, const std::vector<double>& r
   for (int level : levels)
     for (double r : ratios) {
       common::Scene s = base;
-      s.model = "3d", s.mesh = level, s.size_ratio = r;
+      s.model = common::ModelKind::ThreeD, s.mesh = level, s.size_ratio = r;
       CamaxOptions o;
       o.tol = tol;
       o.growth = 1.2;

@@ -97,12 +97,12 @@ std::string case_toml(const common::Scene& s, const std::string& comment) {
   auto name = [&](const char* key, const std::string& v) { t += key + (" = \"" + v + "\"\n"); };
   auto num = [&](const char* key, double v) { t += key + (" = " + exact(v) + "\n"); };
   auto integer = [&](const char* key, int v) { t += key + (" = " + std::to_string(v) + "\n"); };
-  name("model", s.model);
-  name("pore", s.pore);
-  name("scene", s.scene);
+  name("model", std::string(common::name(s.model)));
+  name("pore", std::string(common::name(s.pore)));
+  name("scene", std::string(common::name(s.scene)));
   num("size_ratio", s.size_ratio);
   num("ca", s.ca);
-  name("law", s.law);
+  name("law", std::string(common::name(s.law)));
   num("skalak_c", s.skalak_c);
   integer("mesh", s.mesh);
   num("t_end", s.t_end);

@@ -44,8 +44,8 @@ std::string case_command(const std::string& program, const common::Scene& base,
   std::ostringstream cmd;
   cmd.precision(10);
   cmd << "'" << program << "' run --quiet --model " << c.model << " --pore circle --size-ratio "
-      << base.size_ratio << " --ca " << c.ca << " --law " << base.law << " --skalak-c "
-      << base.skalak_c << " --t-end " << base.t_end << " --mesh "
+      << base.size_ratio << " --ca " << c.ca << " --law " << common::name(base.law)
+      << " --skalak-c " << base.skalak_c << " --t-end " << base.t_end << " --mesh "
       << (c.model == "3d" ? base.mesh : 3) << " --threads 1 --out '" << (c.dir / "partial").string()
       << "' > '" << (c.dir / "run.log").string() << "' 2>&1";
   return cmd.str();

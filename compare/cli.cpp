@@ -66,7 +66,17 @@ std::optional<common::ValidationError> to_scene(const RawScene& raw, common::Sce
   using common::parse_double;
   using common::parse_int;
   auto text = [&](const char* key) { return raw.values.at(key); };
-  s.model = text("model"), s.pore = text("pore"), s.scene = text("scene"), s.law = text("law");
+  // Names first, in the order of the options, each with its allowed list.
+  using E = common::ValidationError;
+  const auto model = common::parse_model(text("model"));
+  if (!model) return E{"--model", text("model"), "axisym, 3d, auto"};
+  const auto pore = common::parse_pore(text("pore"));
+  if (!pore) return E{"--pore", text("pore"), "circle, square"};
+  const auto scene = common::parse_scene(text("scene"));
+  if (!scene) return E{"--scene", text("scene"), "pore, entrance, shear, extension"};
+  const auto law = common::parse_law(text("law"));
+  if (!law) return E{"--law", text("law"), "neo-hookean, skalak"};
+  s.model = *model, s.pore = *pore, s.scene = *scene, s.law = *law;
   s.quiet = raw.quiet;
   s.out = raw.out;
   std::map<std::string, std::string> typed;  // flag -> text, for unparsable numbers
@@ -97,14 +107,19 @@ std::optional<common::ValidationError> to_scene(const RawScene& raw, common::Sce
   return std::nullopt;
 }
 
-std::filesystem::path default_out(const std::string& prefix, const common::Scene& s) {
+std::filesystem::path default_out(const std::string& name) {
   const std::time_t now = std::time(nullptr);
   char stamp[32];
   std::strftime(stamp, sizeof stamp, "%Y%m%d-%H%M%S", std::localtime(&now));
+  return std::filesystem::path("runs") / (stamp + ("-" + name));
+}
+
+std::filesystem::path default_out(const std::string& prefix, const common::Scene& s) {
   char name[160];
-  std::snprintf(name, sizeof name, "%s-%s-%s-%s-a%g-ca%g", stamp, prefix.c_str(), s.model.c_str(),
-                s.scene.c_str(), s.size_ratio, s.ca);
-  return std::filesystem::path("runs") / name;
+  std::snprintf(name, sizeof name, "%s-%s-%s-a%g-ca%g", prefix.c_str(),
+                std::string(common::name(s.model)).c_str(),
+                std::string(common::name(s.scene)).c_str(), s.size_ratio, s.ca);
+  return default_out(name);
 }
 
 std::vector<std::string> split_list(const std::string& text) {

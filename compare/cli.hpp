@@ -44,6 +44,8 @@ void add_scene_options(CLI::App* app, RawScene& raw, const std::vector<std::stri
 /// Parses and validates raw into s; on failure what is wrong (its message() is the line).
 std::optional<common::ValidationError> to_scene(const RawScene& raw, common::Scene& s);
 
+/// runs/<timestamp>-<name>
+std::filesystem::path default_out(const std::string& name);
 /// runs/<timestamp>-<prefix>-<model>-<scene>-a<A>-ca<C>
 std::filesystem::path default_out(const std::string& prefix, const common::Scene& s);
 /// The items of a comma-separated option value.

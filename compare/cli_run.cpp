@@ -99,7 +99,7 @@ class RunCommand final : public Subcommand {
 
   int run(common::Scene s, const common::Checkpoint* from) {
     const std::string reason = resolve_model(s);
-    if (s.model == "3d" && s.scene == "entrance")
+    if (s.model == common::ModelKind::ThreeD && s.scene == common::SceneKind::Entrance)
       return input_error("run",
                          "--scene: entrance is not allowed with --model 3d; "
                          "allowed: pore, shear, extension");
@@ -116,8 +116,8 @@ class RunCommand final : public Subcommand {
     control.folder = out;
     control.restart_steps = restart_steps_;
     control.kill_after_checkpoints = kill_after_;
-    common::RunResult r =
-        s.model == "3d" ? threed::run(s, control, from) : axisym::run(s, control, from);
+    common::RunResult r = s.model == common::ModelKind::ThreeD ? threed::run(s, control, from)
+                                                               : axisym::run(s, control, from);
     r.model_reason = reason;
     common::write_run(r, out);
     // The run is complete: its checkpoint would only let a user redo the end of it.

@@ -26,11 +26,7 @@ class StudyCommand final : public Subcommand {
       return input_error("study",
                          "NAME: " + name_ + " is not allowed; allowed: stability, film, folds");
     std::filesystem::path out = out_;
-    if (out.empty()) {
-      common::Scene s;
-      s.model = "both", s.scene = name_;
-      out = default_out("study", s);
-    }
+    if (out.empty()) out = default_out("study-" + name_);
     if (const std::string e = out_problem(out); !e.empty()) return input_error("study", e);
     return study_command(name_, quick_, out);
   }

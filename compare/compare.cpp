@@ -28,17 +28,20 @@ nlohmann::json finite_or_null(double v) {
 }  // namespace
 
 std::string resolve_model(common::Scene& s) {
-  if (s.model != "auto") return "";
-  if (s.scene == "shear") {
-    s.model = "3d";
+  using common::ModelKind;
+  if (s.model != ModelKind::Auto) return "";
+  if (s.scene == common::SceneKind::Shear) {
+    s.model = ModelKind::ThreeD;
     return "auto: simple shear is not axisymmetric";
   }
-  if (s.pore == "square") {
-    s.model = "3d";
+  if (s.pore == common::PoreKind::Square) {
+    s.model = ModelKind::ThreeD;
     return "auto: a square pore is not axisymmetric";
   }
-  s.model = "axisym";
-  return "auto: " + s.scene + (s.scene == "extension" ? " flow" : " scene with a circular pore") +
+  s.model = ModelKind::Axisym;
+  const bool extension = s.scene == common::SceneKind::Extension;
+  return "auto: " + std::string(common::name(s.scene)) +
+         (extension ? " flow" : " scene with a circular pore") +
          " and a centred capsule are axisymmetric";
 }
 
@@ -62,7 +65,7 @@ Agreement agreement(const common::RunResult& ax, const common::RunResult& td) {
 
 int compare_command(const common::Scene& base, const fs::path& out) {
   common::Scene sa = base, s3 = base;
-  sa.model = "axisym", s3.model = "3d";
+  sa.model = common::ModelKind::Axisym, s3.model = common::ModelKind::ThreeD;
   sa.mesh = 3;  // converged to better than 0.3% in L, v and tau1_max (README refinement study)
   sa.quiet = s3.quiet = true;
   auto say = [&](const std::string& line) {
@@ -91,7 +94,7 @@ int compare_command(const common::Scene& base, const fs::path& out) {
   nlohmann::json j;
   j["size_ratio"] = base.size_ratio;
   j["ca"] = base.ca;
-  j["law"] = base.law;
+  j["law"] = common::name(base.law);
   j["mesh_levels"] = {{"axisym", sa.mesh}, {"threed", s3.mesh}};
   j["profile_distance"] = finite_or_null(a.profile_distance);
   j["cross_section_deviation"] = finite_or_null(a.cross_section_deviation);

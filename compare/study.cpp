@@ -33,14 +33,15 @@ namespace {
 
 common::Scene reference_scene(const std::string& model, int level, double size_ratio, double ca) {
   common::Scene s;
-  s.model = model, s.pore = "circle", s.scene = "pore";
+  s.model = *common::parse_model(model), s.pore = common::PoreKind::Circle;
+  s.scene = common::SceneKind::Pore;
   s.mesh = level, s.size_ratio = size_ratio, s.ca = ca;
   s.threads = 1, s.quiet = true;
   return s;
 }
 
 common::RunResult run_model(const common::Scene& s) {
-  return s.model == "3d" ? threed::run(s) : axisym::run(s);
+  return s.model == common::ModelKind::ThreeD ? threed::run(s) : axisym::run(s);
 }
 
 /// The element size dh_C of the capsule mesh, in ell (the paper's mesh size, section 2.5:
@@ -49,7 +50,7 @@ common::RunResult run_model(const common::Scene& s) {
 /// element area (20 4^level elements on the sphere; level 3 gives 0.15 a).
 double element_size(const common::Scene& s) {
   const double a = s.size_ratio;
-  if (s.model == "3d") {
+  if (s.model == common::ModelKind::ThreeD) {
     const double area = 4.0 * std::numbers::pi * a * a / (20.0 * std::pow(4.0, s.mesh));
     return std::sqrt(4.0 * area / std::sqrt(3.0));
   }
@@ -261,7 +262,8 @@ nlohmann::json load_or_run(const fs::path& dir, const common::Scene& s) {
 FilmRun film_run(const fs::path& dir, const common::Scene& s) {
   const nlohmann::json j = load_or_run(dir, s);
   FilmRun f;
-  f.size_ratio = s.size_ratio, f.model = s.model, f.level = s.mesh, f.wall_mesh = s.wall_mesh;
+  f.size_ratio = s.size_ratio, f.model = common::name(s.model), f.level = s.mesh,
+  f.wall_mesh = s.wall_mesh;
   f.outcome = j.value("outcome", "");
   const auto& m = j["metrics"];
   auto num = [&m](const char* k) { return m[k].is_number() ? m[k].get<double>() : NAN; };

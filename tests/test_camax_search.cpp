@@ -42,7 +42,7 @@ void fake_probe(const fs::path& search, const common::Scene& s, double ca,
 
 common::Scene scene(const std::string& model, int level) {
   common::Scene s;
-  s.model = model, s.mesh = level, s.size_ratio = 1.1, s.quiet = true;
+  s.model = *common::parse_model(model), s.mesh = level, s.size_ratio = 1.1, s.quiet = true;
   return s;
 }
 

@@ -51,18 +51,38 @@ TEST(Scene, MessageIsOneLine) {
 }
 
 TEST(Scene, Names) {
-  for (const char* m : {"axisym", "3d", "auto"}) expect_ok([&](Scene& s) { s.model = m; });
-  expect_error([](Scene& s) { s.model = "2d"; }, "--model", "2d");
-  expect_error([](Scene& s) { s.pore = "hexagon"; }, "--pore", "hexagon");
-  expect_error([](Scene& s) { s.scene = "poiseuille"; }, "--scene", "poiseuille");
-  expect_error([](Scene& s) { s.law = "mooney"; }, "--law", "mooney");
-  expect_error([](Scene& s) { s.law = "Neo-Hookean"; }, "--law", "Neo-Hookean");  // exact names
-  expect_ok([](Scene& s) { s.law = "skalak"; });
-  for (const char* sc : {"pore", "entrance", "extension"})
-    expect_ok([&](Scene& s) { s.scene = sc; });
-  const auto e = check([](Scene& s) { s.model = ""; });
-  ASSERT_TRUE(e.has_value());
-  EXPECT_EQ(e->allowed, "axisym, 3d, auto");
+  // Every name parses back to its enum; near misses do not (exact names).
+  for (ModelKind m : {ModelKind::Axisym, ModelKind::ThreeD, ModelKind::Auto})
+    EXPECT_EQ(parse_model(name(m)), m);
+  for (PoreKind p : {PoreKind::Circle, PoreKind::Square}) EXPECT_EQ(parse_pore(name(p)), p);
+  for (SceneKind c : {SceneKind::Pore, SceneKind::Entrance, SceneKind::Shear, SceneKind::Extension})
+    EXPECT_EQ(parse_scene(name(c)), c);
+  for (LawKind l : {LawKind::NeoHookean, LawKind::Skalak}) EXPECT_EQ(parse_law(name(l)), l);
+  EXPECT_EQ(name(ModelKind::ThreeD), "3d");
+  EXPECT_EQ(name(LawKind::NeoHookean), "neo-hookean");
+  EXPECT_FALSE(parse_model("2d"));
+  EXPECT_FALSE(parse_model(""));
+  EXPECT_FALSE(parse_pore("hexagon"));
+  EXPECT_FALSE(parse_scene("poiseuille"));
+  EXPECT_FALSE(parse_law("mooney"));
+  EXPECT_FALSE(parse_law("Neo-Hookean"));
+}
+
+TEST(Scene, JsonRoundTripAndUnknownNames) {
+  Scene s;
+  s.model = ModelKind::ThreeD, s.pore = PoreKind::Square, s.law = LawKind::Skalak, s.ca = 0.1125;
+  const std::string text = scene_to_json(s);
+  EXPECT_NE(text.find("\"model\":\"3d\""), std::string::npos) << text;
+  const auto back = scene_from_json(text);
+  ASSERT_TRUE(back);
+  EXPECT_EQ(back->model, ModelKind::ThreeD);
+  EXPECT_EQ(back->pore, PoreKind::Square);
+  EXPECT_EQ(back->law, LawKind::Skalak);
+  EXPECT_EQ(back->ca, 0.1125);
+  // A damaged name is refused, never read as the first enum value.
+  std::string bad = text;
+  bad.replace(bad.find("\"3d\""), 4, "\"2d\"");
+  EXPECT_FALSE(scene_from_json(bad));
 }
 
 TEST(Scene, SizeRatio) {
@@ -86,7 +106,7 @@ TEST(Scene, CapillaryNumber) {
 TEST(Scene, SkalakC) {
   expect_error([](Scene& s) { s.skalak_c = 0; }, "--skalak-c", "0");
   expect_error([](Scene& s) { s.skalak_c = 101; }, "--skalak-c", "101");
-  expect_ok([](Scene& s) { s.law = "skalak", s.skalak_c = 100; });
+  expect_ok([](Scene& s) { s.law = LawKind::Skalak, s.skalak_c = 100; });
 }
 
 TEST(Scene, MeshThreadsTimes) {
@@ -121,30 +141,37 @@ TEST(Scene, ValueFormattingIsShort) {
 }
 
 TEST(Scene, Combinations) {
-  const auto square_axisym = check([](Scene& s) { s.model = "axisym", s.pore = "square"; });
+  const auto square_axisym =
+      check([](Scene& s) { s.model = ModelKind::Axisym, s.pore = PoreKind::Square; });
   ASSERT_TRUE(square_axisym.has_value());
   EXPECT_EQ(square_axisym->message(),
             "--pore: square is not allowed; allowed: circle (the axisymmetric model has no square "
             "pore; use --model 3d)");
-  expect_ok([](Scene& s) { s.model = "3d", s.pore = "square"; });
-  expect_ok([](Scene& s) { s.model = "auto", s.pore = "square"; });
-  expect_error([](Scene& s) { s.model = "3d", s.pore = "square", s.scene = "entrance"; }, "--pore",
-               "square");
-  expect_error([](Scene& s) { s.model = "auto", s.pore = "square", s.scene = "entrance"; },
-               "--pore", "square");
-  expect_error([](Scene& s) { s.model = "axisym", s.scene = "shear"; }, "--scene", "shear");
-  expect_ok([](Scene& s) { s.model = "3d", s.scene = "shear"; });
-  expect_ok([](Scene& s) { s.model = "auto", s.scene = "shear"; });
-  expect_error([](Scene& s) { s.model = "3d", s.scene = "entrance"; }, "--scene", "entrance");
-  expect_ok([](Scene& s) { s.model = "axisym", s.scene = "entrance"; });
-  expect_ok([](Scene& s) { s.model = "3d", s.scene = "extension"; });
+  expect_ok([](Scene& s) { s.model = ModelKind::ThreeD, s.pore = PoreKind::Square; });
+  expect_ok([](Scene& s) { s.model = ModelKind::Auto, s.pore = PoreKind::Square; });
+  expect_error(
+      [](Scene& s) {
+        s.model = ModelKind::ThreeD, s.pore = PoreKind::Square, s.scene = SceneKind::Entrance;
+      },
+      "--pore", "square");
+  expect_error(
+      [](Scene& s) {
+        s.model = ModelKind::Auto, s.pore = PoreKind::Square, s.scene = SceneKind::Entrance;
+      },
+      "--pore", "square");
+  expect_error([](Scene& s) { s.model = ModelKind::Axisym, s.scene = SceneKind::Shear; }, "--scene",
+               "shear");
+  expect_ok([](Scene& s) { s.model = ModelKind::ThreeD, s.scene = SceneKind::Shear; });
+  expect_ok([](Scene& s) { s.model = ModelKind::Auto, s.scene = SceneKind::Shear; });
+  expect_error([](Scene& s) { s.model = ModelKind::ThreeD, s.scene = SceneKind::Entrance; },
+               "--scene", "entrance");
+  expect_ok([](Scene& s) { s.model = ModelKind::Axisym, s.scene = SceneKind::Entrance; });
+  expect_ok([](Scene& s) { s.model = ModelKind::ThreeD, s.scene = SceneKind::Extension; });
 }
 
 TEST(Scene, FirstProblemIsReported) {
-  // Names are checked before numbers, numbers before combinations.
-  const auto e = check([](Scene& s) { s.model = "spherical", s.ca = -1; });
-  EXPECT_EQ(e->parameter, "--model");
-  const auto f = check([](Scene& s) { s.pore = "square", s.ca = -1; });
+  // Numbers are checked before combinations.
+  const auto f = check([](Scene& s) { s.pore = PoreKind::Square, s.ca = -1; });
   EXPECT_EQ(f->parameter, "--ca");
 }
 

@@ -53,7 +53,7 @@ TEST(AxisymReference, EntranceReachesThePoreSteadyState) {
   // hyperboloid as a sphere (lab frame) or starting pre-deformed in the tube (eq. 2.18).
   const common::RunResult pore = axisym::run(reference_case(3));
   common::Scene s = reference_case(3);
-  s.scene = "entrance";
+  s.scene = common::SceneKind::Entrance;
   const common::RunResult ent = axisym::run(s);
   ASSERT_EQ(pore.outcome, common::Outcome::Steady);
   ASSERT_EQ(ent.outcome, common::Outcome::Steady);
@@ -146,7 +146,7 @@ TEST(AxisymExtension, SmallCaDeformationIsLinearInCa) {
   // so halving Ca halves D (to O(Ca^2)).
   auto deformation = [](double ca) {
     common::Scene s;
-    s.scene = "extension";
+    s.scene = common::SceneKind::Extension;
     s.ca = ca;
     s.mesh = 2;
     s.quiet = true;

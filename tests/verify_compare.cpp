@@ -53,7 +53,7 @@ TEST(CompareReference, AxisymAnd3DAgreeWhereTheMembraneIsNotCompressed) {
   common::Scene s;
   s.quiet = true;
   const common::RunResult ax = axisym::run(s);
-  s.model = "3d";
+  s.model = common::ModelKind::ThreeD;
   s.mesh = 2;
   s.threads = 2;
   const common::RunResult td = threed::run(s);

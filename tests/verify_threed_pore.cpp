@@ -41,7 +41,7 @@ std::pair<Instant, Instant> both_models(double bow) {
   ax.unpack(y.data());
   const axisym::Velocities va = ax.velocities();
 
-  s.model = "3d";
+  s.model = common::ModelKind::ThreeD;
   s.mesh = 1;
   const threed::Model td(threed::model_options(s));
   threed::Points x = td.initial_positions();
@@ -83,8 +83,8 @@ TEST(ThreeDPore, SquarePoreCapsulesOfSection44) {
   for (std::size_t i = 0; i < t.rows(); ++i) {
     const double a = t.number("size_ratio", i), ca = t.number("ca", i);
     common::Scene s;
-    s.model = "3d";
-    s.pore = "square";
+    s.model = common::ModelKind::ThreeD;
+    s.pore = common::PoreKind::Square;
     s.size_ratio = a;
     s.ca = ca;
     s.mesh = 2;

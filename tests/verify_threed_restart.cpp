@@ -41,7 +41,7 @@ fs::path scratch(const std::string& name) {
 // The circular-pore reference case at level 1, short: the cheapest real 3D run.
 common::Scene level1(double t_end) {
   common::Scene s;
-  s.model = "3d";
+  s.model = common::ModelKind::ThreeD;
   s.mesh = 1;
   s.t_end = t_end;
   return s;

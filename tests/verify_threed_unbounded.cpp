@@ -25,8 +25,8 @@ namespace {
 
 common::RunResult shear_run(double ca, double t_end) {
   common::Scene s;
-  s.model = "3d";
-  s.scene = "shear";
+  s.model = common::ModelKind::ThreeD;
+  s.scene = common::SceneKind::Shear;
   s.ca = ca;
   s.mesh = 2;
   s.t_end = t_end;
@@ -79,13 +79,13 @@ TEST(ThreeDExtension, MatchesAxisymmetricModelAtSmallCa) {
   // level 2) and the two models part; at Ca = 0.01 the compression is too weak to matter
   // within the time simulated and the shapes agree.
   common::Scene s;
-  s.scene = "extension";
+  s.scene = common::SceneKind::Extension;
   s.ca = 0.01;
   s.quiet = true;
   s.mesh = 3;
   s.steady_tol = 1e-6;
   const common::RunResult ax = axisym::run(s);
-  s.model = "3d";
+  s.model = common::ModelKind::ThreeD;
   s.mesh = 1;
   s.t_end = 1.5;
   s.threads = 2;

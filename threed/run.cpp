@@ -16,19 +16,19 @@ using std::numbers::pi;
 
 ModelOptions model_options(const common::Scene& s) {
   ModelOptions o;
-  o.scene = s.scene == "extension" ? SceneKind::Extension
-            : s.scene == "shear"   ? SceneKind::Shear
-                                   : SceneKind::Pore;
+  o.scene = s.scene == common::SceneKind::Extension ? SceneKind::Extension
+            : s.scene == common::SceneKind::Shear   ? SceneKind::Shear
+                                                    : SceneKind::Pore;
   if (o.scene == SceneKind::Pore) {
     o.a = s.size_ratio;
-    o.wall.shape = s.pore == "square" ? PoreShape::Square : PoreShape::Circle;
+    o.wall.shape = s.pore == common::PoreKind::Square ? PoreShape::Square : PoreShape::Circle;
     // Wall resolution follows the capsule level: the paper's 0.14 ell at level 3.
     static const double fine[] = {0.0, 0.35, 0.2, 0.14, 0.1, 0.07};
     o.wall.fine = s.wall_mesh > 0.0 ? s.wall_mesh : fine[s.mesh];
     o.wall.coarse = 1.6 * o.wall.fine;
   }
   o.ca = s.ca;
-  o.law.kind = s.law == "skalak" ? common::LawKind::Skalak : common::LawKind::NeoHookean;
+  o.law.kind = s.law;
   o.law.skalak_c = s.skalak_c;
   o.level = s.mesh;
   o.volume_correction = true;
@@ -213,7 +213,7 @@ common::RunResult run(const common::Scene& s, const RunControl& control,
 
   common::RunResult res;
   res.scene = s;
-  res.model = "3d";
+  res.model = common::ModelKind::ThreeD;
   res.threads = s.threads;
   res.capsule_nodes = model.mesh().nodes();
   res.capsule_elements = model.mesh().elements();
