@@ -60,76 +60,82 @@ Probe to_probe(const nlohmann::json& s, bool cached) {
   return p;
 }
 
-}  // namespace
-
-nlohmann::json camax_search(const common::Scene& given, const CamaxOptions& o,
-                            const fs::path& out) {
-  common::Scene base = given;
-  resolve_model(base);
-  const bool threed = base.model == "3d";
+// Outcomes already in the folder (an interrupted search, or runs made by hand).
+std::vector<Probe> cached_probes(const fs::path& out, const common::Scene& base, bool threed) {
   std::vector<Probe> probes;
-  // Outcomes already in the folder (an interrupted search, or runs made by hand).
   std::error_code ec;
   if (fs::is_directory(out / "probes", ec))
     for (const auto& e : fs::directory_iterator(out / "probes")) {
       const nlohmann::json s = read_json(e.path() / "summary.json");
       if (!s.is_null() && same_case(s, base, threed)) probes.push_back(to_probe(s, true));
     }
-  // One probe: a full run at this Ca. Steady bounds Ca_max from below; continuous
-  // elongation, a run that diverged (volume lost while stretching) or one still changing
-  // at t_end bound it from above.
-  auto probe = [&base, &out, threed](double ca) {
-    common::Scene s = base;
-    s.ca = ca;
-    s.quiet = true;
-    common::RunResult r;
-    if (!threed) {
-      r = axisym::run(s);
-    } else {
-      s.threads = 1;  // two probes run at once, one per core
-      // A 3D capsule longer than 6 ell (1.7 x the steady length at Ca_max, 3.6 ell at
-      // a/R = 1.1) or with 1.8 x its initial area (steady shapes of any probe so far: at
-      // most 1.49 x) counts as elongating: following it further costs minutes per probe,
-      // and a coarse mesh swollen against the wall stalls in the thin-film quadrature
-      // (level 1, a/R = 0.8, Ca = 0.275: area 2.1 x at t = 23, then minutes per step).
-      threed::RunControl c;
-      c.criteria.max_length = 6.0;
-      c.criteria.max_area = 1.8;
-      r = threed::run(s, c);
-    }
-    common::write_run(r, probe_dir(out, ca));
-    return to_probe(nlohmann::json::parse(common::summary_json(r)), false);
-  };
-  // Ca_max is bracketed by the largest steady probe and the smallest unsteady one above
-  // it. An unsteady probe below a steady one is inconsistent with a single threshold: near
-  // the fold the approach to steady slows down without bound, so a run can hit t_end
-  // there (a/R = 0.8, axisym: Ca = 0.15833 at t_end, 0.16042 steady at t = 29.5). Such
-  // probes are kept in camax.json, marked, and do not bound the bracket.
-  auto bounds = [&probes] {
-    double lo = 0.0, hi = 0.0;
-    for (const Probe& p : probes)
-      if (p.steady) lo = std::max(lo, p.ca);
-    for (const Probe& p : probes)
-      if (!p.steady && p.ca > lo) hi = hi == 0.0 ? p.ca : std::min(hi, p.ca);
-    return std::pair{lo, hi};
-  };
+  return probes;
+}
+
+// One probe: a full run at this Ca, kept in its folder. Steady bounds Ca_max from below;
+// continuous elongation, a run that diverged (volume lost while stretching) or one still
+// changing at t_end bound it from above.
+Probe run_probe(const common::Scene& base, bool threed, double ca, const fs::path& out) {
+  common::Scene s = base;
+  s.ca = ca;
+  s.quiet = true;
+  common::RunResult r;
+  if (!threed) {
+    r = axisym::run(s);
+  } else {
+    s.threads = 1;  // two probes run at once, one per core
+    // A 3D capsule longer than 6 ell (1.7 x the steady length at Ca_max, 3.6 ell at
+    // a/R = 1.1) or with 1.8 x its initial area (steady shapes of any probe so far: at
+    // most 1.49 x) counts as elongating: following it further costs minutes per probe,
+    // and a coarse mesh swollen against the wall stalls in the thin-film quadrature
+    // (level 1, a/R = 0.8, Ca = 0.275: area 2.1 x at t = 23, then minutes per step).
+    threed::RunControl c;
+    c.criteria.max_length = 6.0;
+    c.criteria.max_area = 1.8;
+    r = threed::run(s, c);
+  }
+  common::write_run(r, probe_dir(out, ca));
+  return to_probe(nlohmann::json::parse(common::summary_json(r)), false);
+}
+
+// Ca_max is bracketed by the largest steady probe and the smallest unsteady one above
+// it (0 for a side not found yet). An unsteady probe below a steady one is inconsistent
+// with a single threshold: near the fold the approach to steady slows down without
+// bound, so a run can hit t_end there (a/R = 0.8, axisym: Ca = 0.15833 at t_end, 0.16042
+// steady at t = 29.5). Such probes are kept in camax.json, marked, and do not bound the
+// bracket.
+std::pair<double, double> bracket(const std::vector<Probe>& probes) {
+  double lo = 0.0, hi = 0.0;
+  for (const Probe& p : probes)
+    if (p.steady) lo = std::max(lo, p.ca);
+  for (const Probe& p : probes)
+    if (!p.steady && p.ca > lo) hi = hi == 0.0 ? p.ca : std::min(hi, p.ca);
+  return {lo, hi};
+}
+
+// Bracketing, then trisection: two probes per round, run at once.
+void search(const common::Scene& base, bool threed, const CamaxOptions& o, const fs::path& out,
+            std::vector<Probe>& probes) {
   auto probe_pair = [&](double c1, double c2) {
-    std::vector<Probe> pair = run_jobs<Probe>(
-        {[&probe, c1] { return probe(c1); }, [&probe, c2] { return probe(c2); }}, 2);
-    for (const Probe* p : {&pair[0], &pair[1]})
+    std::vector<Probe> pair =
+        run_jobs<Probe>({[&, c1] { return run_probe(base, threed, c1, out); },
+                         [&, c2] { return run_probe(base, threed, c2, out); }},
+                        2);
+    for (Probe& p : pair) {
       if (!base.quiet)
         std::fprintf(
-            stderr, "camax: Ca = %.5f -> %s at t = %.1f (%.1f s)\n", p->ca,
-            p->record["outcome"].get<std::string>().c_str(),
-            p->record["time"].is_number() ? p->record["time"].get<double>() : NAN,
-            p->record["wall_seconds"].is_number() ? p->record["wall_seconds"].get<double>() : NAN);
-    for (Probe& p : pair) probes.push_back(std::move(p));
+            stderr, "camax: Ca = %.5f -> %s at t = %.1f (%.1f s)\n", p.ca,
+            p.record["outcome"].get<std::string>().c_str(),
+            p.record["time"].is_number() ? p.record["time"].get<double>() : NAN,
+            p.record["wall_seconds"].is_number() ? p.record["wall_seconds"].get<double>() : NAN);
+      probes.push_back(std::move(p));
+    }
   };
   const double g = o.growth;
   // Bracket: from the known outcomes if any, else from the given pair or (Ca, g Ca); a
   // side that is missing grows by g^2 per round (two probes per round).
   for (int round = 0; round < 12; ++round) {
-    const auto [lo, hi] = bounds();
+    const auto [lo, hi] = bracket(probes);
     if (lo > 0.0 && hi > 0.0) break;
     double c1, c2;
     if (lo == 0.0 && hi == 0.0) {
@@ -145,11 +151,46 @@ nlohmann::json camax_search(const common::Scene& given, const CamaxOptions& o,
   }
   // Trisection: two probes per round shrink the bracket by 3.
   for (;;) {
-    const auto [lo, hi] = bounds();
+    const auto [lo, hi] = bracket(probes);
     if (lo == 0.0 || hi == 0.0 || (hi - lo) <= o.tol * lo) break;
     probe_pair(lo + (hi - lo) / 3.0, lo + 2.0 * (hi - lo) / 3.0);
   }
-  const auto [lo, hi] = bounds();
+}
+
+// The second method: the fold of the steady branch, from below the bracket [lo, hi].
+nlohmann::json continuation(const common::Scene& base, double lo, double hi) {
+  axisym::BranchOptions bo;
+  bo.ca_start = 0.85 * lo;
+  if (!base.quiet) std::fprintf(stderr, "camax: steady branch from Ca = %.5f ...\n", bo.ca_start);
+  try {
+    const axisym::Branch b = axisym::steady_branch(base, bo);
+    nlohmann::json pts = nlohmann::json::array();
+    for (const auto& p : b.points)
+      pts.push_back({{"ca", p.ca},
+                     {"length", p.length},
+                     {"velocity", p.velocity},
+                     {"residual", p.residual},
+                     {"volume_rate", p.volume_rate}});
+    return {{"fold_found", b.fold_found},
+            {"ca_fold", b.fold_found ? nlohmann::json(b.ca_fold) : nlohmann::json()},
+            {"fold_in_bracket", b.fold_found && b.ca_fold >= lo && b.ca_fold <= hi},
+            {"wall_seconds", b.wall_seconds},
+            {"points", pts}};
+  } catch (const std::exception& e) {
+    return {{"fold_found", false}, {"error", e.what()}};
+  }
+}
+
+}  // namespace
+
+nlohmann::json camax_search(const common::Scene& given, const CamaxOptions& o,
+                            const fs::path& out) {
+  common::Scene base = given;
+  resolve_model(base);
+  const bool threed = base.model == "3d";
+  std::vector<Probe> probes = cached_probes(out, base, threed);
+  search(base, threed, o, out, probes);
+  const auto [lo, hi] = bracket(probes);
   std::sort(probes.begin(), probes.end(),
             [](const Probe& a, const Probe& b) { return a.ca < b.ca; });
   nlohmann::json runs = nlohmann::json::array();
@@ -170,29 +211,7 @@ nlohmann::json camax_search(const common::Scene& given, const CamaxOptions& o,
                    {"ca_unsteady", hi > 0 ? nlohmann::json(hi) : nlohmann::json()},
                    {"probe_seconds", seconds},
                    {"runs", runs}};
-  if (o.continuation && !threed && lo > 0.0) {
-    // The second method: the fold of the steady branch, from below the bracket.
-    axisym::BranchOptions bo;
-    bo.ca_start = 0.85 * lo;
-    if (!base.quiet) std::fprintf(stderr, "camax: steady branch from Ca = %.5f ...\n", bo.ca_start);
-    try {
-      const axisym::Branch b = axisym::steady_branch(base, bo);
-      nlohmann::json pts = nlohmann::json::array();
-      for (const auto& p : b.points)
-        pts.push_back({{"ca", p.ca},
-                       {"length", p.length},
-                       {"velocity", p.velocity},
-                       {"residual", p.residual},
-                       {"volume_rate", p.volume_rate}});
-      j["continuation"] = {{"fold_found", b.fold_found},
-                           {"ca_fold", b.fold_found ? nlohmann::json(b.ca_fold) : nlohmann::json()},
-                           {"fold_in_bracket", b.fold_found && b.ca_fold >= lo && b.ca_fold <= hi},
-                           {"wall_seconds", b.wall_seconds},
-                           {"points", pts}};
-    } catch (const std::exception& e) {
-      j["continuation"] = {{"fold_found", false}, {"error", e.what()}};
-    }
-  }
+  if (o.continuation && !threed && lo > 0.0) j["continuation"] = continuation(base, lo, hi);
   fs::create_directories(out);
   common::write_text_atomic(out / "camax.json", j.dump(2) + "\n");
   return j;
