@@ -71,10 +71,17 @@ int compare_command(const common::Scene& base, const fs::path& out) {
   auto say = [&](const std::string& line) {
     if (!base.quiet) std::fprintf(stderr, "compare: %s\n", line.c_str());
   };
+  auto done = [&](const common::RunResult& r) {
+    char line[96];
+    std::snprintf(line, sizeof line, "  %s at t = %.3g in %.1f s",
+                  std::string(common::outcome_name(r.outcome)).c_str(), r.time, r.wall_seconds);
+    say(line);
+  };
   say("axisymmetric model, level 3 ...");
-  const common::RunResult ax = axisym::run(sa);
-  say("  " + std::string(common::outcome_name(ax.outcome)) + " in " +
-      std::to_string(ax.wall_seconds) + " s");
+  common::RunControl ca;
+  ca.folder = out / "axisym";
+  const common::RunResult ax = axisym::run(sa, ca);
+  done(ax);
   say("3D model, level " + std::to_string(s3.mesh) + ", " + std::to_string(s3.threads) +
       " threads (minutes at level 2) ...");
   threed::RunControl c3;
@@ -84,8 +91,7 @@ int compare_command(const common::Scene& base, const fs::path& out) {
     c3.progress = [](const std::string& line) { std::fprintf(stderr, "  %s\n", line.c_str()); };
   }
   const common::RunResult td = threed::run(s3, c3);
-  say("  " + std::string(common::outcome_name(td.outcome)) + " in " +
-      std::to_string(td.wall_seconds) + " s");
+  done(td);
   common::write_run(ax, out / "axisym");
   common::write_run(td, out / "threed");
   fs::remove(out / "threed" / "checkpoint.h5");
