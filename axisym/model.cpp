@@ -36,9 +36,32 @@ double element_area(const BoundaryElement& e) {
 
 }  // namespace
 
+namespace {
+
+// The wall element size near the capsule: a fraction of the capsule element length.
+double wall_fine_size(const ModelOptions& o) {
+  return o.wall_fine > 0.0 ? o.wall_fine : std::min(0.2, 1.5 * pi * o.a / o.elements);
+}
+
+// Axial nodes of the pore wall: fine over the capsule, graded to 0.5 towards |z| = Z.
+std::vector<double> pore_wall_grid(const ModelOptions& o, double fine) {
+  const double z = o.wall_half, fine_half = 1.6 * o.a + 0.5;
+  return graded_grid(-z, z, fine, -fine_half, fine_half, 1.15, 0.5);
+}
+
+}  // namespace
+
+double memory_estimate(const ModelOptions& o) {
+  const double w = o.scene == SceneKind::Extension
+                       ? 0.0
+                       : 2.0 * static_cast<double>(pore_wall_grid(o, wall_fine_size(o)).size());
+  const double c = 2.0 * (o.elements + 1);
+  return 8.0 * (2.0 * w * w + 4.0 * w * c + 6.0 * c * c);
+}
+
 Model::Model(const ModelOptions& o) : o_(o), n_(o.elements), mer_(o.elements, o.a) {
   if (o_.scene == SceneKind::Extension) o_.a = 1.0, mer_ = Meridian(n_, 1.0);
-  if (o_.wall_fine <= 0.0) o_.wall_fine = std::min(0.2, 1.5 * pi * o_.a / n_);
+  o_.wall_fine = wall_fine_size(o_);
   if (o_.scene == SceneKind::Pore) build_pore();
   if (o_.scene == SceneKind::Entrance) build_entrance();
   const std::vector<double> y = initial_state();
@@ -48,9 +71,8 @@ Model::Model(const ModelOptions& o) : o_(o), n_(o.elements), mer_(o.elements, o.
 }
 
 void Model::build_pore() {
-  const double z = o_.wall_half, fine_half = 1.6 * o_.a + 0.5;
-  outer_ = tube_wall(graded_grid(-z, z, o_.wall_fine, -fine_half, fine_half, 1.15, 0.5));
-  exit_ = radial_section(z, 1.0, 10, -1.0);
+  outer_ = tube_wall(pore_wall_grid(o_, o_.wall_fine));
+  exit_ = radial_section(o_.wall_half, 1.0, 10, -1.0);
   const std::vector<Target> wall = midpoint_targets(outer_);
   lu_.compute(boundary_on_targets(outer_, wall, true));
   // The S2 term of eqs. (2.10), (2.15): density e_z on every element of the exit section.

@@ -44,6 +44,11 @@ struct Velocities {
   double pressure_drop = 0;    // eq. (2.14)
 };
 
+/// Bytes of the dense matrices a model of these options holds at once (wall self-block and
+/// its LU, capsule-wall blocks, the capsule operator and the Newton Jacobian with its LU):
+/// checked before a run starts, so that a case that cannot fit is refused, not started.
+double memory_estimate(const ModelOptions& o);
+
 class Model {
  public:
   explicit Model(const ModelOptions& o);

@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <cstring>
 #include <functional>
@@ -31,12 +32,16 @@ fs::path temp_name(const fs::path& path) {
   return tmp;
 }
 
+int renames_until_kill = -1;  // testing aid, see kill_after_renames
+
 // Runs `write(tmp)` and renames tmp over path; removes tmp on any failure.
 void write_then_rename(const fs::path& path, const std::function<void(const fs::path&)>& write) {
   const fs::path tmp = temp_name(path);
   try {
     write(tmp);
+    if (renames_until_kill == 0) std::raise(SIGKILL);  // a kill between write and rename
     fs::rename(tmp, path);
+    if (renames_until_kill > 0) --renames_until_kill;
   } catch (...) {
     std::error_code ignored;
     fs::remove(tmp, ignored);
@@ -64,6 +69,10 @@ void create_parent_groups(H5::H5File& file, const std::string& name) {
 }
 
 }  // namespace
+
+void kill_after_renames(int n) {
+  renames_until_kill = n;
+}
 
 void write_text_atomic(const fs::path& path, const std::string& text) {
   write_then_rename(path, [&](const fs::path& tmp) {

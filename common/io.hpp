@@ -10,6 +10,10 @@
 
 namespace capsule::common {
 
+/// Testing aid of the write-phase contract: after n more atomic writes the process kills
+/// itself (SIGKILL) between writing the next temporary and renaming it. Negative: never.
+void kill_after_renames(int n);
+
 /// Writes `text` to `path` atomically (temporary file + rename). Throws std::runtime_error.
 void write_text_atomic(const std::filesystem::path& path, const std::string& text);
 

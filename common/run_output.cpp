@@ -76,7 +76,20 @@ std::string summary_json(const RunResult& r) {
 }
 
 void write_run(const RunResult& r, const std::filesystem::path& dir) {
-  std::filesystem::create_directories(dir);
+  namespace fs = std::filesystem;
+  fs::create_directories(dir);
+  // The results appear as a set: first the mark of a complete run goes, and every result
+  // file this run will not write (another model's cross-section, figures of older data),
+  // so that a write phase killed midway leaves a folder without summary.json, never a mix.
+  std::error_code ec;
+  fs::remove(dir / "summary.json", ec);
+  for (const char* stale :
+       {"figures.gp", "fig5a.png", "fig5a.pdf", "fig5b.png", "fig5b.pdf", "fig6.png", "fig6.pdf"})
+    fs::remove(dir / stale, ec);
+  if (r.cross_section.empty()) fs::remove(dir / "cross_section.csv", ec);
+  bool xmf = false;
+  for (const auto& f : r.extra_files) xmf = xmf || f.first == "result.xmf";
+  if (!xmf) fs::remove(dir / "result.xmf", ec);
   const Profile& p = r.profile;
   write_csv(dir / "profile.csv", {"theta_over_pi", "y", "z", "tau1", "tau2"},
             {finite_or_zero(p.theta_over_pi), finite_or_zero(p.y), finite_or_zero(p.z),

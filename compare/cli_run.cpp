@@ -7,15 +7,20 @@
 //   capsule run --case runs/reference/case.toml --out runs/again
 //   capsule run --resume runs/ref3d
 
+#include <unistd.h>
+
+#include <cmath>
 #include <cstdio>
 #include <set>
 
 #include "axisym/run.hpp"
 #include "common/checkpoint.hpp"
 #include "common/io.hpp"
+#include "common/run_folder.hpp"
 #include "compare/case_file.hpp"
 #include "compare/cli.hpp"
 #include "compare/commands.hpp"
+#include "compare/run_checks.hpp"
 #include "threed/run.hpp"
 
 namespace capsule::compare {
@@ -35,9 +40,13 @@ class RunCommand final : public Subcommand {
     app->add_option("--resume", resume_,
                     "continue a killed run from the checkpoint in its folder; the case is "
                     "the checkpoint's (only --quiet may be given with it)");
-    // Testing aids of the checkpoint contract (not in --help): see common::RunControl.
+    app->add_flag("--overwrite", overwrite_,
+                  "replace the finished (or never checkpointed) run in --out: its files go "
+                  "first; a live run or a resumable checkpoint is never touched");
+    // Testing aids of the checkpoint and write-phase contracts (not in --help).
     app->add_option("--restart-steps", restart_steps_)->group("");
     app->add_option("--kill-after-checkpoints", kill_after_)->group("");
+    app->add_option("--kill-after-renames", kill_after_renames_)->group("");
   }
 
   int execute() override {
@@ -78,23 +87,33 @@ class RunCommand final : public Subcommand {
         return input_error("run", o->get_name() +
                                       ": is not allowed with --resume; allowed: --quiet (the "
                                       "case is the checkpoint's)");
-    const common::CheckpointCase c = common::read_checkpoint_case(resume_);
     std::optional<common::Scene> scene;
-    std::string problem = c.problem;
-    if (c.scene_json) {
-      scene = common::scene_from_json(*c.scene_json);
-      if (!scene || common::validate(*scene))
-        scene.reset(), problem = "checkpoint.h5 holds no valid scene";
-    }
-    if (!scene)
+    std::optional<common::Checkpoint> cp;
+    if (const std::string why = read_resumable(scene, cp); !why.empty())
       return input_error("run", "--resume: " + resume_ +
-                                    " is not allowed; allowed: a run folder with a "
+                                    " is not allowed; allowed: a run folder with a valid "
                                     "checkpoint (" +
-                                    problem + ")");
+                                    why + ")");
     scene->out = resume_;
     scene->quiet = raw_.quiet;
-    const common::Checkpoint cp = common::read_checkpoint(resume_);
-    return run(*scene, &cp);
+    return run(*scene, &*cp);
+  }
+
+  // The case and checkpoint of --resume, or why they cannot be continued.
+  std::string read_resumable(std::optional<common::Scene>& scene,
+                             std::optional<common::Checkpoint>& cp) const {
+    if (resume_.empty()) return "an empty folder name";
+    const common::CheckpointCase c = common::read_checkpoint_case(resume_);
+    if (!c.scene_json) return c.problem;
+    scene = common::scene_from_json(*c.scene_json);
+    if (!scene || common::validate(*scene) || scene->model == common::ModelKind::Auto)
+      return "checkpoint.h5 holds no valid scene";
+    try {
+      cp = common::read_checkpoint(resume_);
+    } catch (const std::exception& e) {
+      return std::string("checkpoint.h5 is damaged: ") + e.what();
+    }
+    return checkpoint_problem(*scene, *cp);
   }
 
   int run(common::Scene s, const common::Checkpoint* from) {
@@ -103,9 +122,49 @@ class RunCommand final : public Subcommand {
       return input_error("run",
                          "--scene: entrance is not allowed with --model 3d; "
                          "allowed: pore, shear, extension");
+    if (const auto e = resource_problem(s)) return input_error("run", e->message());
+    if (app->count("--out") > 0 && raw_.out.empty())
+      return input_error("run", "--out: an empty name is not allowed; allowed: a folder name");
     const fs::path out = s.out.empty() ? default_out("run", s) : fs::path(s.out);
     if (const std::string e = out_problem(out); !e.empty()) return input_error("run", e);
-    fs::create_directories(out);
+    if (const std::string e = folder_problem(out, from != nullptr); !e.empty())
+      return input_error("run", e);
+    std::optional<common::RunFolderLock> lock = common::RunFolderLock::acquire(out);
+    if (!lock)
+      return input_error("run", "--out: " + out.string() +
+                                    " is not allowed; allowed: a folder no live run writes to");
+    if (overwrite_) common::clear_run_files(out);
+    common::remove_temporaries(out);
+    return run_locked(s, reason, out, from);
+  }
+
+  // What a folder holds that this run may not replace; empty when it may write there.
+  std::string folder_problem(const fs::path& out, bool resuming) const {
+    const std::string head = "--out: " + out.string() + " is not allowed; allowed: ";
+    if (const auto pid = common::live_run_pid(out))
+      return head + "a folder no live run writes to (process " + std::to_string(*pid) +
+             " runs there)";
+    if (resuming) return "";
+    switch (common::folder_state(out)) {
+      case common::FolderState::Resumable:
+        return head +
+               "a folder without a resumable run (it holds checkpoint.h5: continue it "
+               "with capsule run --resume " +
+               out.string() + ", or remove the folder)";
+      case common::FolderState::Finished:
+        if (!overwrite_)
+          return head +
+                 "a folder without another run's files (pass --overwrite to replace "
+                 "them)";
+        return "";
+      case common::FolderState::Free:
+        return "";
+    }
+    return "";
+  }
+
+  int run_locked(const common::Scene& s, const std::string& reason, const fs::path& out,
+                 const common::Checkpoint* from) {
     common::write_text_atomic(out / "case.toml",
                               case_toml(s, reason.empty() ? "" : "model: " + reason));
     common::RunControl control;
@@ -119,6 +178,7 @@ class RunCommand final : public Subcommand {
     common::RunResult r = s.model == common::ModelKind::ThreeD ? threed::run(s, control, from)
                                                                : axisym::run(s, control, from);
     r.model_reason = reason;
+    if (kill_after_renames_ >= 0) common::kill_after_renames(kill_after_renames_);
     common::write_run(r, out);
     // The run is complete: its checkpoint would only let a user redo the end of it.
     fs::remove(out / "checkpoint.h5");
@@ -133,7 +193,8 @@ class RunCommand final : public Subcommand {
 
   RawScene raw_;
   std::string case_file_, resume_;
-  int restart_steps_ = 0, kill_after_ = 0;
+  bool overwrite_ = false;
+  int restart_steps_ = 0, kill_after_ = 0, kill_after_renames_ = -1;
 };
 
 }  // namespace

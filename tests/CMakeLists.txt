@@ -24,7 +24,9 @@ foreach(pair test:unit verify:verification study:study)
   endforeach()
 endforeach()
 
-# test_io reads result.h5 back with the HDF5 C++ API, which capsule_common links privately.
-if(TARGET test_io)
-  target_link_libraries(test_io PRIVATE HDF5::HDF5)
-endif()
+# test_io and verify_run_folder read or damage HDF5 files with the HDF5 C++ API, which capsule_common links privately.
+foreach(t test_io verify_run_folder)
+  if(TARGET ${t})
+    target_link_libraries(${t} PRIVATE HDF5::HDF5)
+  endif()
+endforeach()

@@ -32,8 +32,10 @@ P2Basis p2_basis(double xi, double eta);
 /// sum_i c_i v_i over the six nodes, node(i) giving v_i (a vector or a matrix): the P2
 /// interpolation of a nodal field (c = n) or its derivatives along the reference axes
 /// (c = dxi, deta).
+/// Always inlined: it sits in the innermost loop of every singular and near-singular
+/// quadrature, where a call per sum made the 3D right-hand side 30 % slower.
 template <class Node, class T = std::decay_t<std::invoke_result_t<Node, int>>>
-T p2_sum(const std::array<double, 6>& c, Node node) {
+[[gnu::always_inline]] inline T p2_sum(const std::array<double, 6>& c, Node node) {
   T s = T::Zero();
   for (int i = 0; i < 6; ++i) s += c[i] * node(i);
   return s;
@@ -45,7 +47,7 @@ struct P2Tangents {
   Eigen::Vector3d g1, g2;
 };
 template <class Node>
-P2Tangents p2_tangents(const P2Basis& b, Node node) {
+[[gnu::always_inline]] inline P2Tangents p2_tangents(const P2Basis& b, Node node) {
   return {p2_sum(b.dxi, node), p2_sum(b.deta, node)};
 }
 

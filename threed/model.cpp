@@ -112,6 +112,12 @@ Points Model::pore_velocities(const Points& x, RhsSplit* split) const {
   return v;
 }
 
+double memory_estimate(const ModelOptions& o) {
+  const double n = 3.0 * (10.0 * std::pow(4.0, o.level) + 2.0);  // icosphere nodes x 3
+  const double w = o.scene == SceneKind::Pore ? 3.0 * pore_wall(o.wall).nodes() : 0.0;
+  return 8.0 * (2.0 * w * w + 2.0 * w * n + 6.0 * n * n);
+}
+
 Eigen::MatrixXd Model::jacobian(const Points& x) const {
   // J = A M^-1 dF / (-8 pi Ca): A M^-1 by mass solves (M acts per component, symmetric),
   // then the product with the sparse dF, never a dense-dense product.

@@ -40,6 +40,12 @@ struct RhsSplit {
   double capsule_velocity = 0;  // eq. (2.10) at the capsule nodes (capsule, wall, exit)
 };
 
+/// Bytes of the dense matrices a model of these options holds at once in an implicit run:
+/// the wall self-block and its LU, the capsule-wall blocks, and the Newton Jacobian (the
+/// single-layer matrix, its mass solve and product while SUNDIALS' copy and the LU exist).
+/// Checked before a run starts, so that a case that cannot fit is refused, not started.
+double memory_estimate(const ModelOptions& o);
+
 class Model {
  public:
   explicit Model(const ModelOptions& o);

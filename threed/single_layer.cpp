@@ -41,10 +41,17 @@ struct Sample {
 };
 Sample sample(const Element& el, double xi, double eta) {
   const P2Basis b = p2_basis(xi, eta);
-  auto node = [&](int i) -> const Eigen::Vector3d& { return el.x[i]; };
-  auto density = [&](int i) -> const Eigen::Vector3d& { return el.q[i]; };
-  const P2Tangents g = p2_tangents(b, node);
-  return {p2_sum(b.n, node), p2_sum(b.n, density), g.g1.cross(g.g2).norm(), b.n};
+  // p2_sum and p2_tangents fused into one pass over the nodes: this is the innermost loop
+  // of the singular and near-singular quadratures, and four passes cost 15 % of a 3D
+  // right-hand side (level 1, fixed step: 18.0 s against 15.4 s of user time).
+  Sample s{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), 0.0, b.n};
+  Eigen::Vector3d g1 = Eigen::Vector3d::Zero(), g2 = g1;
+  for (int i = 0; i < 6; ++i) {
+    s.y += b.n[i] * el.x[i], s.q += b.n[i] * el.q[i];
+    g1 += b.dxi[i] * el.x[i], g2 += b.deta[i] * el.x[i];
+  }
+  s.da = g1.cross(g2).norm();
+  return s;
 }
 
 // What the quadrature rules feed: the velocity of the element's density at a target...

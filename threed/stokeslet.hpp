@@ -28,13 +28,13 @@ inline void stokeslet_add(double rx, double ry, double rz, double fx, double fy,
   stokeslet_add(rx, ry, rz, inverse_distance(rx, ry, rz), fx, fy, fz, w, ux, uy, uz);
 }
 
-/// w J(r) as a matrix (r != 0): column k is w J(r) . e_k, for operator blocks.
+/// w J(r) as a matrix (r != 0), for operator blocks: the matrix form of stokeslet_add
+/// (column k is w J(r) . e_k; tested equal to it to round-off). Written as one expression
+/// because it sits in the hot near-singular wall and capsule quadratures: building it
+/// column by column from stokeslet_add made the 3D right-hand side 25 % slower.
 inline Eigen::Matrix3d stokeslet(const Eigen::Vector3d& r, double w = 1.0) {
   const double inv_r = inverse_distance(r.x(), r.y(), r.z());
-  Eigen::Matrix3d j = Eigen::Matrix3d::Zero();
-  for (int k = 0; k < 3; ++k)
-    stokeslet_add(r.x(), r.y(), r.z(), inv_r, k == 0, k == 1, k == 2, w, j(0, k), j(1, k), j(2, k));
-  return j;
+  return (Eigen::Matrix3d::Identity() + r * r.transpose() * (inv_r * inv_r)) * (w * inv_r);
 }
 
 }  // namespace capsule::threed
