@@ -14,6 +14,8 @@
 #include "axisym/run.hpp"
 #include "axisym/steady.hpp"
 #include "common/io.hpp"
+#include "compare/case_file.hpp"
+#include "compare/cli.hpp"
 #include "compare/commands.hpp"
 #include "compare/figures.hpp"
 #include "compare/jobs.hpp"
@@ -37,15 +39,18 @@ fs::path probe_dir(const fs::path& out, double ca) {
   return out / "probes" / name;
 }
 
-// A probe folder belongs to this search only if it ran the same case.
-bool same_case(const nlohmann::json& s, const common::Scene& base, bool threed) {
-  return s.value("model", "") == (threed ? "3d" : "axisym") &&
-         s.value("pore", "") == common::name(base.pore) &&
-         s.value("scene", "") == common::name(base.scene) &&
-         s.value("law", "") == common::name(base.law) && s.value("mesh_level", -1) == base.mesh &&
-         std::abs(s.value("size_ratio", kNaN) - base.size_ratio) < 1e-12;
+// A probe folder belongs to this search only if it ran the same case: every parameter
+// that changes a result (t_end, skalak_c, steady_tol, wall_mesh, dt, ... ) but Ca, read
+// from its case.toml, since summary.json holds only some of them. A folder without one
+// (made by an older version) cannot be told apart and is run again.
+bool same_case(const fs::path& dir, const nlohmann::json& s, const common::Scene& base,
+               bool threed) {
+  std::optional<common::Scene> found = folder_scene(dir);
+  if (!found || s.value("model", "") != (threed ? "3d" : "axisym")) return false;
+  common::Scene wanted = base;
+  wanted.ca = found->ca;
+  return scene_difference(*found, wanted).empty() && s.value("ca", kNaN) == found->ca;
 }
-
 Probe to_probe(const nlohmann::json& s, bool cached) {
   Probe p;
   p.ca = s.value("ca", kNaN);
@@ -68,7 +73,7 @@ std::vector<Probe> cached_probes(const fs::path& out, const common::Scene& base,
   if (fs::is_directory(out / "probes", ec))
     for (const auto& e : fs::directory_iterator(out / "probes")) {
       const nlohmann::json s = read_json(e.path() / "summary.json");
-      if (!s.is_null() && same_case(s, base, threed)) probes.push_back(to_probe(s, true));
+      if (!s.is_null() && same_case(e.path(), s, base, threed)) probes.push_back(to_probe(s, true));
     }
   return probes;
 }
@@ -95,7 +100,13 @@ Probe run_probe(const common::Scene& base, bool threed, double ca, const fs::pat
     c.criteria.max_area = 1.8;
     r = threed::run(s, c);
   }
-  common::write_run(r, probe_dir(out, ca));
+  // case.toml first (same_case reads it), and no summary.json of another case left beside
+  // it while this one runs.
+  const fs::path dir = probe_dir(out, ca);
+  fs::create_directories(dir);
+  fs::remove(dir / "summary.json");
+  common::write_text_atomic(dir / "case.toml", case_toml(s));
+  common::write_run(r, dir);
   return to_probe(nlohmann::json::parse(common::summary_json(r)), false);
 }
 

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "common/io.hpp"
+#include "compare/cli.hpp"
 #include "compare/commands.hpp"
 #include "compare/figures.hpp"
 #include "compare/gnuplot.hpp"
@@ -32,23 +33,52 @@ struct ChartCase {
   fs::path dir;
 };
 
+// ca_<Ca> with the exact Ca: two Ca that differ only past a rounded digit would share a
+// folder (0.01 and 0.01 + 1e-9 were both ca_0.01).
 std::string case_name(double ca) {
-  char b[32];
-  std::snprintf(b, sizeof b, "ca_%.4g", ca);
-  return b;
+  return "ca_" + exact_number(ca);
 }
 
-// The shell command of one case; its options come from validated numbers only.
+// The scene a case runs: every parameter that changes its result, so that a folder made
+// for another chart is recognised (chart_command) and the command line is built from it.
+common::Scene case_scene(const common::Scene& base, const ChartCase& c) {
+  common::Scene s;  // defaults of `capsule run` for the options the chart does not pass
+  s.model = c.model == "3d" ? common::ModelKind::ThreeD : common::ModelKind::Axisym;
+  s.pore = common::PoreKind::Circle;
+  s.size_ratio = base.size_ratio;
+  s.ca = c.ca;
+  s.law = base.law;
+  s.skalak_c = base.skalak_c;
+  s.t_end = base.t_end;
+  s.mesh = c.model == "3d" ? base.mesh : 3;
+  s.threads = 1;
+  return s;
+}
+
+// The shell command of one case; its options come from validated numbers only, written
+// exactly so that the case.toml of the run equals case_scene.
+// When `capsule run` refuses a folder holding another run's files, a re-run of a case
+// (partial/ of an interrupted one) will need --overwrite here.
 std::string case_command(const std::string& program, const common::Scene& base,
                          const ChartCase& c) {
+  const common::Scene s = case_scene(base, c);
   std::ostringstream cmd;
-  cmd.precision(10);
   cmd << "'" << program << "' run --quiet --model " << c.model << " --pore circle --size-ratio "
-      << base.size_ratio << " --ca " << c.ca << " --law " << common::name(base.law)
-      << " --skalak-c " << base.skalak_c << " --t-end " << base.t_end << " --mesh "
-      << (c.model == "3d" ? base.mesh : 3) << " --threads 1 --out '" << (c.dir / "partial").string()
-      << "' > '" << (c.dir / "run.log").string() << "' 2>&1";
+      << exact_number(s.size_ratio) << " --ca " << exact_number(s.ca) << " --law "
+      << common::name(s.law) << " --skalak-c " << exact_number(s.skalak_c) << " --t-end "
+      << exact_number(s.t_end) << " --mesh " << s.mesh << " --threads " << s.threads << " --out '"
+      << (c.dir / "partial").string() << "' > '" << (c.dir / "run.log").string() << "' 2>&1";
   return cmd.str();
+}
+
+// Why a finished case folder cannot be reused for this chart: its case.toml (written by
+// `capsule run`) differs in a parameter that changes the result, or is missing; "" if it
+// can. summary.json holds only part of the parameters (no t_end), hence case.toml.
+std::string foreign_case(const common::Scene& base, const ChartCase& c) {
+  const std::optional<common::Scene> found = folder_scene(c.dir);
+  if (!found) return (c.dir / "case.toml").string() + " is missing or not valid";
+  const std::string diff = scene_difference(*found, case_scene(base, c));
+  return diff.empty() ? "" : c.dir.string() + " ran " + diff;
 }
 
 nlohmann::json read_summary(const fs::path& dir) {
@@ -91,7 +121,18 @@ int chart_command(const std::string& program, const common::Scene& base,
       ChartCase c{ca, model,
                   out / case_name(ca) / (std::string(model) == "3d" ? "threed" : "axisym")};
       all.push_back(c);
-      if (read_summary(c.dir).is_null()) todo.push_back(c);
+      if (read_summary(c.dir).is_null()) {
+        todo.push_back(c);
+        continue;
+      }
+      // A folder made for another chart (another a/ell, law, C, mesh or t_end) is refused
+      // rather than re-run: chart.csv describes one chart, and re-running would throw away
+      // finished cases (minutes each in 3D) over one mistyped option.
+      if (const std::string why = foreign_case(base, c); !why.empty())
+        return input_error("compare", "--out: " + out.string() +
+                                          " is not allowed; allowed: a new folder or one of a "
+                                          "chart with the same parameters (" +
+                                          why + ")");
     }
   if (!base.quiet)
     std::fprintf(stderr, "chart: %zu cases, %zu to run (%zu finished before), %d at a time\n",

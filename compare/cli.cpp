@@ -1,16 +1,21 @@
 #include "compare/cli.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <ctime>
+#include <set>
 #include <sstream>
 
+#include "compare/case_file.hpp"
 #include "compare/commands.hpp"
 
 #include "common/io.hpp"
 
 namespace capsule::compare {
+
+namespace fs = std::filesystem;
 
 const std::vector<SceneField>& scene_fields() {
   static const std::vector<SceneField> fields = {
@@ -56,9 +61,13 @@ RawScene::RawScene() {
 void add_scene_options(CLI::App* app, RawScene& raw, const std::vector<std::string>& keys) {
   for (const SceneField& f : scene_fields()) {
     if (!keys.empty() && std::find(keys.begin(), keys.end(), f.key) == keys.end()) continue;
-    app->add_option(f.flag, raw.values[f.key], f.help)->capture_default_str();
+    const char* type = f.kind == ValueKind::Name     ? "NAME"
+                       : f.kind == ValueKind::Number ? "NUMBER"
+                                                     : "INTEGER";
+    app->add_option(f.flag, raw.values[f.key], f.help)->capture_default_str()->type_name(type);
   }
-  app->add_option("--out", raw.out, "output folder (default runs/<timestamp>-<case>)");
+  app->add_option("--out", raw.out, "output folder (default runs/<timestamp>-<case>)")
+      ->type_name("FOLDER");
   app->add_flag("--quiet", raw.quiet, "no progress lines on stderr");
 }
 
@@ -129,6 +138,88 @@ std::vector<std::string> split_list(const std::string& text) {
   return items;
 }
 
+std::optional<std::vector<std::string>> strict_list(const std::string& text) {
+  if (text.empty() || text.back() == ',') return std::nullopt;
+  std::vector<std::string> items = split_list(text);
+  for (const std::string& item : items)
+    if (item.empty()) return std::nullopt;
+  return items;
+}
+
+std::string choose_out(const CLI::App& app, const std::string& given, const fs::path& fallback,
+                       fs::path& out) {
+  if (app.count("--out") > 0 && given.empty())
+    return "--out: \"\" is not allowed; allowed: a folder name (leave --out out for the default)";
+  out = app.count("--out") > 0 ? fs::path(given) : fallback;
+  return out_problem(out);
+}
+
+std::string unused_option(const CLI::App& app, const std::vector<std::string>& used,
+                          const std::string& mode) {
+  auto is_used = [&](const std::string& name) {
+    return name == "--help" || std::find(used.begin(), used.end(), name) != used.end();
+  };
+  for (const CLI::Option* o : app.get_options()) {
+    if (o->count() == 0 || o->get_name().empty() || is_used(o->get_name())) continue;
+    std::string value = o->get_expected_min() == 0 ? "given" : "";
+    if (value.empty())
+      for (const std::string& r : o->results()) value += (value.empty() ? "" : " ") + r;
+    std::string list;
+    for (const CLI::Option* u : app.get_options())
+      if (!u->get_name().empty() && is_used(u->get_name()) && u->get_name() != "--help")
+        list += (list.empty() ? "" : ", ") + u->get_name();
+    return o->get_name() + ": " + (value.empty() ? "\"\"" : value) +
+           " is not allowed; allowed: " + mode + " takes " + list;
+  }
+  return "";
+}
+
+std::string exact_number(double v) {
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
+}
+
+namespace {
+
+// Every scene field that changes a result, as (flag, exact text).
+std::vector<std::pair<std::string, std::string>> result_keys(const common::Scene& s) {
+  const auto n = [](double v) { return exact_number(v); };
+  return {{"--model", std::string(common::name(s.model))},
+          {"--pore", std::string(common::name(s.pore))},
+          {"--scene", std::string(common::name(s.scene))},
+          {"--size-ratio", n(s.size_ratio)},
+          {"--ca", n(s.ca)},
+          {"--law", std::string(common::name(s.law))},
+          {"--skalak-c", n(s.skalak_c)},
+          {"--mesh", std::to_string(s.mesh)},
+          {"--t-end", n(s.t_end)},
+          {"--dt", n(s.dt)},
+          {"--entrance-b", n(s.entrance_b)},
+          {"--steady-tol", n(s.steady_tol)},
+          {"--wall-mesh", n(s.wall_mesh)}};
+}
+
+}  // namespace
+
+std::string scene_difference(const common::Scene& found, const common::Scene& wanted) {
+  const auto f = result_keys(found), w = result_keys(wanted);
+  for (std::size_t k = 0; k < f.size(); ++k)
+    if (f[k].second != w[k].second) return f[k].first + " " + f[k].second + ", not " + w[k].second;
+  return "";
+}
+
+std::optional<common::Scene> folder_scene(const fs::path& dir) {
+  std::error_code ec;
+  if (!fs::is_regular_file(dir / "case.toml", ec)) return std::nullopt;
+  RawScene raw;
+  std::set<std::string> keys;
+  if (read_case_file(dir / "case.toml", raw, keys)) return std::nullopt;
+  common::Scene s;
+  if (to_scene(raw, s)) return std::nullopt;
+  return s;
+}
+
 std::string out_problem(const std::filesystem::path& out) {
   const std::string why = common::check_output_dir(out);
   return why.empty() ? why
@@ -141,7 +232,8 @@ int input_error(const std::string& command, const std::string& message) {
   std::string line = message;
   for (std::size_t p = line.find('\n'); p != std::string::npos; p = line.find('\n', p))
     line.replace(p, 1, "\\n");
-  std::fprintf(stderr, "capsule %s: %s\n", command.c_str(), line.c_str());
+  std::fprintf(stderr, "capsule%s%s: %s\n", command.empty() ? "" : " ", command.c_str(),
+               line.c_str());
   return 2;
 }
 

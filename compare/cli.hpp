@@ -50,8 +50,26 @@ std::filesystem::path default_out(const std::string& name);
 std::filesystem::path default_out(const std::string& prefix, const common::Scene& s);
 /// The items of a comma-separated option value.
 std::vector<std::string> split_list(const std::string& text);
+/// The items of a comma-separated option value, strictly: nullopt for an empty list or an
+/// empty item ("", "a,", ",a", "a,,b"), which split_list would silently drop or keep.
+std::optional<std::vector<std::string>> strict_list(const std::string& text);
 /// The --out check of every command: empty when out may be written, else the message.
 std::string out_problem(const std::filesystem::path& out);
+/// The --out folder of a command: the given one when the option was given (an empty name
+/// is refused, not replaced by the default), else `fallback`. Returns out_problem's line.
+std::string choose_out(const CLI::App& app, const std::string& given,
+                       const std::filesystem::path& fallback, std::filesystem::path& out);
+/// The first option given to app that its mode does not use (not in `used`), as the line
+/// "<flag>: <value> is not allowed; allowed: <mode> takes <used>"; empty when none.
+std::string unused_option(const CLI::App& app, const std::vector<std::string>& used,
+                          const std::string& mode);
+/// The first parameter that changes a result (every scene field but threads, out, quiet)
+/// in which `found` differs from `wanted`, as "--size-ratio 0.9, not 0.8"; empty if none.
+std::string scene_difference(const common::Scene& found, const common::Scene& wanted);
+/// The scene of a run folder's case.toml; nullopt when it has none or it is not valid.
+std::optional<common::Scene> folder_scene(const std::filesystem::path& dir);
+/// Shortest text that parses back to the same double (command lines, folder names).
+std::string exact_number(double v);
 
 /// A subcommand: its options live in the object, execute() runs it once parsed.
 class Subcommand {

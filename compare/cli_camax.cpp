@@ -17,18 +17,30 @@ class CamaxCommand final : public Subcommand {
     app = parent.add_subcommand("camax", "bracket Ca_max by bisection on the outcome");
     add_scene_options(app, raw_);
     app->add_option("--tol", tol_, "relative width of the final bracket, in (0, 0.5)")
-        ->capture_default_str();
+        ->capture_default_str()
+        ->type_name("NUMBER");
     app->add_option("--bracket", bracket_,
                     "first two probes LO,HI with 0 < LO < HI <= 10 (default: --ca and 1.5 x "
-                    "--ca); runs already in OUT/probes count first");
+                    "--ca); runs already in OUT/probes count first")
+        ->type_name("LO,HI");
     app->add_flag("--continuation", continuation_,
                   "axisym: also locate Ca_max as the fold of the steady branch (Newton, "
                   "pseudo-arclength; about 1 min at level 3)");
   }
 
   int execute() override {
+    // Probes run one thread each (two at once); --threads would be ignored.
+    std::vector<std::string> used;
+    for (const CLI::Option* o : app->get_options())
+      if (o->get_name() != "--threads") used.push_back(o->get_name());
+    if (const std::string e = unused_option(*app, used, "camax"); !e.empty())
+      return input_error("camax", e);
     common::Scene s;
     if (const auto err = to_scene(raw_, s)) return input_error("camax", err->message());
+    if (continuation_ && s.model == common::ModelKind::ThreeD)
+      return input_error("camax",
+                         "--continuation: given with --model 3d is not allowed; allowed: "
+                         "--continuation with the axisymmetric model");
     const auto t = common::parse_double(tol_);
     if (!t || *t <= 0.0 || *t >= 0.5)
       return input_error("camax",
@@ -37,18 +49,17 @@ class CamaxCommand final : public Subcommand {
     o.tol = *t;
     o.continuation = continuation_;
     if (app->count("--bracket") > 0) {
-      const auto comma = bracket_.find(',');
-      const auto a = common::parse_double(bracket_.substr(0, comma));
-      const auto b = comma == std::string::npos ? std::nullopt
-                                                : common::parse_double(bracket_.substr(comma + 1));
+      const auto items = strict_list(bracket_);
+      const auto a = items && items->size() == 2 ? common::parse_double((*items)[0]) : std::nullopt;
+      const auto b = items && items->size() == 2 ? common::parse_double((*items)[1]) : std::nullopt;
       if (!a || !b || *a <= 0.0 || *b <= *a || *b > 10.0)
-        return input_error("camax", "--bracket: " + bracket_ +
-                                        " is not allowed; allowed: LO,HI with 0 < LO < HI <= 10");
+        return input_error("camax", "--bracket: \"" + bracket_ +
+                                        "\" is not allowed; allowed: LO,HI with 0 < LO < HI <= 10");
       o.first_pair = {{*a, *b}};
     }
-    const std::filesystem::path out =
-        s.out.empty() ? default_out("camax", s) : std::filesystem::path(s.out);
-    if (const std::string e = out_problem(out); !e.empty()) return input_error("camax", e);
+    std::filesystem::path out;
+    if (const std::string e = choose_out(*app, s.out, default_out("camax", s), out); !e.empty())
+      return input_error("camax", e);
     return camax_command(s, o, out);
   }
 

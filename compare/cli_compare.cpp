@@ -6,6 +6,8 @@
 //   capsule compare --chart --size-ratio 0.9 --ca 0.01,0.02,0.03 --jobs 2 --out runs/chart
 //   capsule compare --camax --size-ratios 0.8,0.9 --levels 1,2 --out runs/camax-table
 
+#include <algorithm>
+
 #include "compare/cli.hpp"
 #include "compare/commands.hpp"
 
@@ -25,31 +27,64 @@ class CompareCommand final : public Subcommand {
                       {"size_ratio", "ca", "mesh", "law", "skalak_c", "t_end", "threads"});
     app->add_flag("--chart", chart_,
                   "chart both models over a comma-separated --ca list (one process per case)");
-    app->add_option("--jobs", jobs_, "--chart: cases run at once, 1..64")->capture_default_str();
+    app->add_option("--jobs", jobs_, "--chart: cases run at once, 1..64")
+        ->capture_default_str()
+        ->type_name("INTEGER");
     app->add_flag("--camax", camax_,
                   "Ca_max of both models over --size-ratios (axisym level 3, 3D at each of "
                   "--levels): camax.csv and camax.{png,pdf}; resumes from OUT");
-    app->add_option("--size-ratios", ratios_, "--camax: a/R list")->capture_default_str();
-    app->add_option("--levels", levels_, "--camax: 3D mesh levels 1..5")->capture_default_str();
+    app->add_option("--size-ratios", ratios_, "--camax: a/R list, each in (0, 1.5]")
+        ->capture_default_str()
+        ->type_name("LIST");
+    app->add_option("--levels", levels_, "--camax: 3D mesh levels, a list of 1..5")
+        ->capture_default_str()
+        ->type_name("LIST");
     app->add_option("--tol", tol_, "--camax: relative width of the 3D brackets, in (0, 0.5)")
-        ->capture_default_str();
+        ->capture_default_str()
+        ->type_name("NUMBER");
   }
 
   int execute() override {
+    if (camax_ && chart_)
+      return input_error("compare",
+                         "--chart: given with --camax is not allowed; allowed: one of --chart, "
+                         "--camax, or neither");
     if (camax_) return camax_table();
     if (chart_) return chart();
+    if (const std::string e =
+            unused_option(*app,
+                          {"--size-ratio", "--ca", "--mesh", "--law", "--skalak-c", "--t-end",
+                           "--threads", "--out", "--quiet"},
+                          "plain compare");
+        !e.empty())
+      return input_error("compare", e);
     common::Scene s;
     if (const auto err = to_scene(raw_, s)) return input_error("compare", err->message());
-    const fs::path out = s.out.empty() ? default_out("compare", s) : fs::path(s.out);
-    if (const std::string e = out_problem(out); !e.empty()) return input_error("compare", e);
+    fs::path out;
+    if (const std::string e = choose_out(*app, s.out, default_out("compare", s), out); !e.empty())
+      return input_error("compare", e);
     return compare_command(s, out);
   }
 
  private:
   int camax_table() {
+    // 3D probes run one thread each, at --levels; --size-ratios replaces --size-ratio.
+    if (const std::string e =
+            unused_option(*app,
+                          {"--camax", "--size-ratios", "--levels", "--tol", "--ca", "--law",
+                           "--skalak-c", "--t-end", "--out", "--quiet"},
+                          "compare --camax");
+        !e.empty())
+      return input_error("compare", e);
     common::Scene s;
+    if (const auto err = to_scene(raw_, s)) return input_error("compare", err->message());
     std::vector<double> rs;
-    for (const std::string& item : split_list(ratios_)) {
+    const auto ratio_items = strict_list(ratios_);
+    if (!ratio_items)
+      return input_error("compare", "--size-ratios: \"" + ratios_ +
+                                        "\" is not allowed; allowed: a list a,b,c of numbers in "
+                                        "(0, 1.5]");
+    for (const std::string& item : *ratio_items) {
       RawScene one = raw_;
       one.values["size_ratio"] = item;
       // The scene check names --size-ratio; the option given was --size-ratios.
@@ -57,45 +92,66 @@ class CompareCommand final : public Subcommand {
         err->parameter = "--size-ratios";
         return input_error("compare", err->message());
       }
+      if (std::find(rs.begin(), rs.end(), s.size_ratio) != rs.end())
+        return input_error("compare", "--size-ratios: " + ratios_ +
+                                          " is not allowed; allowed: a list of distinct numbers");
       rs.push_back(s.size_ratio);
     }
     std::vector<int> ls;
-    for (const std::string& item : split_list(levels_)) {
+    const auto level_items = strict_list(levels_);
+    for (const std::string& item : level_items ? *level_items : std::vector<std::string>{""}) {
       const auto l = common::parse_int(item);
-      if (!l || *l < 1 || *l > 5)
-        return input_error("compare",
-                           "--levels: " + levels_ + " is not allowed; allowed: a list of 1..5");
+      if (!l || *l < 1 || *l > 5 || std::find(ls.begin(), ls.end(), *l) != ls.end())
+        return input_error("compare", "--levels: \"" + levels_ +
+                                          "\" is not allowed; allowed: a list of distinct "
+                                          "levels 1..5");
       ls.push_back(*l);
     }
     const auto t = common::parse_double(tol_);
     if (!t || *t <= 0.0 || *t >= 0.5)
       return input_error("compare",
                          "--tol: " + tol_ + " is not allowed; allowed: a number in (0, 0.5)");
-    if (rs.empty())
-      return input_error("compare", "--size-ratios: empty is not allowed; allowed: a list a,b,c");
-    const fs::path out = s.out.empty() ? default_out("camax-table", s) : fs::path(s.out);
-    if (const std::string e = out_problem(out); !e.empty()) return input_error("compare", e);
+    fs::path out;
+    if (const std::string e = choose_out(*app, s.out, default_out("camax-table", s), out);
+        !e.empty())
+      return input_error("compare", e);
     return camax_table_command(s, rs, ls, *t, out);
   }
 
   int chart() {
+    // Each case runs one thread (--jobs of them at once).
+    if (const std::string e = unused_option(*app,
+                                            {"--chart", "--jobs", "--size-ratio", "--ca", "--mesh",
+                                             "--law", "--skalak-c", "--t-end", "--out", "--quiet"},
+                                            "compare --chart");
+        !e.empty())
+      return input_error("compare", e);
     // Each Ca of the list validated as a scene of its own.
+    const std::string list = raw_.values.at("ca");
+    const auto items = strict_list(list);
+    if (!items)
+      return input_error("compare", "--ca: \"" + list +
+                                        "\" is not allowed; allowed: a list a,b,c of numbers in "
+                                        "(0, 10]");
     std::vector<double> cas;
     common::Scene s;
-    for (const std::string& item : split_list(raw_.values.at("ca"))) {
+    for (const std::string& item : *items) {
       RawScene one = raw_;
       one.values["ca"] = item;
       if (const auto err = to_scene(one, s)) return input_error("compare", err->message());
+      // Two equal Ca would run into one case folder at once.
+      if (std::find(cas.begin(), cas.end(), s.ca) != cas.end())
+        return input_error(
+            "compare", "--ca: " + list + " is not allowed; allowed: a list of distinct numbers");
       cas.push_back(s.ca);
     }
     const auto j = common::parse_int(jobs_);
     if (!j || *j < 1 || *j > 64)
       return input_error("compare",
                          "--jobs: " + jobs_ + " is not allowed; allowed: an integer in 1..64");
-    if (cas.empty())
-      return input_error("compare", "--ca: empty is not allowed; allowed: a list a,b,c");
-    const fs::path out = s.out.empty() ? default_out("chart", s) : fs::path(s.out);
-    if (const std::string e = out_problem(out); !e.empty()) return input_error("compare", e);
+    fs::path out;
+    if (const std::string e = choose_out(*app, s.out, default_out("chart", s), out); !e.empty())
+      return input_error("compare", e);
     return chart_command(program_, s, cas, *j, out);
   }
 

@@ -16,18 +16,20 @@ class StudyCommand final : public Subcommand {
   explicit StudyCommand(CLI::App& parent) {
     app = parent.add_subcommand(
         "study", "where the methods fail: stability (eq. 2.17), film (thin-film limit), folds");
-    app->add_option("NAME", name_, "stability | film | folds")->required();
+    app->add_option("NAME", name_, "stability | film | folds")->required()->type_name("NAME");
     app->add_flag("--quick", quick_, "coarse meshes only (minutes, not an hour)");
-    app->add_option("--out", out_, "output folder (default runs/<timestamp>-study-NAME)");
+    app->add_option("--out", out_, "output folder (default runs/<timestamp>-study-NAME)")
+        ->type_name("FOLDER");
   }
 
   int execute() override {
     if (name_ != "stability" && name_ != "film" && name_ != "folds")
       return input_error("study",
                          "NAME: " + name_ + " is not allowed; allowed: stability, film, folds");
-    std::filesystem::path out = out_;
-    if (out.empty()) out = default_out("study-" + name_);
-    if (const std::string e = out_problem(out); !e.empty()) return input_error("study", e);
+    std::filesystem::path out;
+    if (const std::string e = choose_out(*app, out_, default_out("study-" + name_), out);
+        !e.empty())
+      return input_error("study", e);
     return study_command(name_, quick_, out);
   }
 

@@ -17,8 +17,67 @@
 #include "compare/cli.hpp"
 #include "compare/commands.hpp"
 
+#include "common/scene.hpp"
+
+namespace {
+
+using namespace capsule::compare;
+
+// The subcommand being parsed ("" before one is named).
+CLI::App* parsed_sub(CLI::App& app) {
+  const auto subs = app.get_subcommands();
+  return subs.empty() ? nullptr : subs[0];
+}
+
+std::string parsed_name(CLI::App& app) {
+  const CLI::App* sub = parsed_sub(app);
+  return sub ? sub->get_name() : "";
+}
+
+std::string joined(const std::vector<std::string>& items) {
+  std::string s;
+  for (const std::string& i : items) s += (s.empty() ? "" : " ") + i;
+  return s;
+}
+
+// CLI11's messages rewritten into the contract of DESIGN section 9, "<parameter>: <value>
+// is not allowed; allowed: <what>", so that every refusal names what may be given instead.
+std::string parse_problem(CLI::App& app, const CLI::ParseError& e) {
+  CLI::App* sub = parsed_sub(app);
+  std::string subcommands;
+  for (const CLI::App* c :
+       static_cast<const CLI::App&>(app).get_subcommands([](const CLI::App*) { return true; }))
+    subcommands += (subcommands.empty() ? "" : ", ") + c->get_name();
+  if (!sub) {
+    const std::vector<std::string> extra = app.remaining();
+    return "subcommand: " + (extra.empty() ? std::string("none") : extra.front()) +
+           " is not allowed; allowed: " + subcommands;
+  }
+  if (dynamic_cast<const CLI::ExtrasError*>(&e)) {
+    std::vector<std::string> extra = sub->remaining();
+    if (extra.empty()) extra = app.remaining();
+    std::string options;
+    for (const CLI::Option* o : sub->get_options())
+      if (!o->get_name().empty() && o->get_name() != "--help")
+        options += (options.empty() ? "" : ", ") + o->get_name();
+    return "option: " + (extra.empty() ? std::string(e.what()) : joined(extra)) +
+           " is not allowed; allowed: " + options + " (see capsule " + sub->get_name() + " --help)";
+  }
+  if (dynamic_cast<const CLI::ConversionError*>(&e)) {
+    // CLI11 names a hidden option "" (its group is empty): name it by its flag.
+    for (const CLI::Option* o : sub->get_options())
+      if (o->count() > 0 && o->get_group().empty() && !o->get_lnames().empty())
+        for (const std::string& r : o->results())
+          if (!capsule::common::parse_int(r))
+            return "--" + o->get_lnames().front() + ": " + r +
+                   " is not allowed; allowed: an integer";
+  }
+  return e.what();
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
-  using namespace capsule::compare;
   CLI::App app{
       "capsule-pore: an elastic capsule flowing through a pore (axisymmetric and 3D models)."
       "\nUnits: lengths in ell (tube radius R or square half-side), velocities in the "
@@ -35,10 +94,7 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     if (e.get_exit_code() == 0) return app.exit(e);  // --help
-    std::string what = e.what();
-    if (const auto nl = what.find('\n'); nl != std::string::npos) what.resize(nl);
-    return input_error(app.get_subcommands().empty() ? "" : app.get_subcommands()[0]->get_name(),
-                       what);
+    return input_error(parsed_name(app), parse_problem(app, e));
   }
   try {
     for (const auto& c : commands)
