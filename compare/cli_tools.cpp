@@ -5,8 +5,11 @@
 //   capsule plot runs/reference
 //   capsule bench --quick
 
+#include <cstdio>
+
 #include "compare/cli.hpp"
 #include "compare/commands.hpp"
+#include "compare/figures.hpp"
 
 namespace capsule::compare {
 
@@ -18,15 +21,21 @@ class PlotCommand final : public Subcommand {
     app = parent.add_subcommand("plot", "redraw the figures of a run or compare folder");
     app->add_option("DIR", dir_, "a run folder (summary.json) or a compare folder")->required();
   }
+  // Every input is checked before anything is written (DESIGN section 9: exit 2, one line,
+  // nothing changed); past that, a failure is gnuplot's or ours (exit 1), and the figure
+  // writer keeps the old figures.
   int execute() override {
-    std::error_code ec;
     const std::filesystem::path d(dir_);
-    if (!std::filesystem::exists(d / "summary.json", ec) &&
-        !std::filesystem::exists(d / "comparison.json", ec))
+    if (const std::string why = figure_input_problem(d); !why.empty())
       return input_error("plot", "DIR: " + dir_ +
-                                     " is not allowed; allowed: a folder with summary.json or "
-                                     "comparison.json");
-    return plot_command(d);
+                                     " is not allowed; allowed: a run folder (summary.json, "
+                                     "profile.csv) or a compare folder (comparison.json, axisym/, "
+                                     "threed/) (" +
+                                     why + ")");
+    const std::string what = draw_figures(d);
+    const bool drawn = what.rfind("figures:", 0) == 0;
+    std::fprintf(drawn ? stdout : stderr, "%s\n", what.c_str());
+    return drawn ? 0 : 1;
   }
 
  private:

@@ -3,6 +3,7 @@
 
 #include "compare/figures.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -12,6 +13,7 @@
 #include <vector>
 
 #include "common/io.hpp"
+#include "common/scene.hpp"
 #include "compare/gnuplot.hpp"
 
 namespace capsule::compare {
@@ -131,6 +133,107 @@ std::vector<Figure> profile_figures(const std::vector<Series>& series, const std
   return figs;
 }
 
+// Input checks of figure_input_problem: each returns the problem or an empty string.
+
+// The JSON object in dir/name, or why there is none.
+std::string read_object(const fs::path& dir, const std::string& name, nlohmann::json& out) {
+  std::error_code ec;
+  if (!fs::is_regular_file(dir / name, ec)) return name + ": missing";
+  std::ifstream in(dir / name);
+  if (!in) return name + ": unreadable";
+  try {
+    out = nlohmann::json::parse(in);
+  } catch (const nlohmann::json::parse_error& e) {
+    // e.what() is "[json.exception.parse_error.101] parse error at ...": the tag says nothing
+    // to a user.
+    const std::string what = e.what();
+    const auto tag = what.find("] ");
+    return name + ": not JSON (" + (tag == std::string::npos ? what : what.substr(tag + 2)) + ")";
+  }
+  if (!out.is_object()) return name + ": not a JSON object";
+  return {};
+}
+
+// A list of [from, to] pairs of numbers (the compression zones that shading() draws).
+bool is_intervals(const nlohmann::json& j) {
+  if (!j.is_array()) return false;
+  for (const auto& z : j)
+    if (!z.is_array() || z.size() != 2 || !z[0].is_number() || !z[1].is_number()) return false;
+  return true;
+}
+
+// The fields of summary.json that the figures read (length_unit, label, the title, the
+// shading), with their types; `model` is the model the folder must hold.
+std::string summary_problem(const std::string& file, const nlohmann::json& s,
+                            common::ModelKind model) {
+  auto name_field = [&](const char* key, auto parse, const char* allowed) -> std::string {
+    if (!s.contains(key)) return file + ": no field " + key;
+    if (!s[key].is_string() || !parse(s[key].get<std::string>()))
+      return file + ": " + key + " is " + s[key].dump() + ", expected " + allowed;
+    return {};
+  };
+  for (const std::string& e :
+       {name_field("model", common::parse_model, "\"axisym\" or \"3d\""),
+        name_field("scene", common::parse_scene, "pore, entrance, shear or extension"),
+        name_field("pore", common::parse_pore, "circle or square")})
+    if (!e.empty()) return e;
+  if (const auto m = common::parse_model(s["model"].get<std::string>()); *m != model)
+    return file + ": model is " + s["model"].dump() + ", expected \"" +
+           std::string(common::name(model)) + "\"";
+  for (const char* key : {"size_ratio", "ca"})
+    if (!s.contains(key) || !s[key].is_number())
+      return file + ": " + key + (s.contains(key) ? " is not a number" : " missing");
+  if (!s.contains("mesh_level") || !s["mesh_level"].is_number_integer())
+    return file + ": mesh_level" + (s.contains("mesh_level") ? " is not an integer" : " missing");
+  if (!s.contains("metrics") || !s["metrics"].is_object())
+    return file + ": metrics" + (s.contains("metrics") ? " is not an object" : " missing");
+  for (const char* key : {"compression_z", "compression_theta"})
+    if (!s["metrics"].contains(key) || !is_intervals(s["metrics"][key]))
+      return file + ": metrics." + key + " is not a list of [from, to] number pairs";
+  return {};
+}
+
+// A CSV file as common::write_csv writes it: the header `header`, then at least two rows
+// of as many finite numbers (gnuplot would draw nothing, or garbage, from less).
+std::string csv_problem(const fs::path& dir, const std::string& name, const std::string& header) {
+  std::error_code ec;
+  if (!fs::is_regular_file(dir / name, ec)) return name + ": missing";
+  std::ifstream in(dir / name);
+  std::string line;
+  if (!std::getline(in, line) || line != header) return name + ": the header is not " + header;
+  const auto cells = static_cast<std::size_t>(std::count(header.begin(), header.end(), ',') + 1);
+  int rows = 0;
+  for (int n = 2; std::getline(in, line); ++n, ++rows) {
+    std::stringstream ss(line);
+    std::size_t k = 0;
+    for (std::string item; std::getline(ss, item, ','); ++k)
+      if (!common::parse_double(item))
+        return name + ": line " + std::to_string(n) + " has \"" + item + "\", not a finite number";
+    if (k != cells || (!line.empty() && line.back() == ','))
+      return name + ": line " + std::to_string(n) + " has " + std::to_string(k) +
+             " cells, expected " + std::to_string(cells);
+  }
+  if (rows < 2) return name + ": " + std::to_string(rows) + " rows, expected at least 2";
+  return {};
+}
+
+// One run folder (sub: "" for dir itself, else "axisym/" or "threed/").
+std::string run_folder_problem(const fs::path& dir, const std::string& sub,
+                               common::ModelKind model) {
+  std::error_code ec;
+  if (!sub.empty() && !fs::is_directory(dir / sub, ec)) return sub + ": missing";
+  nlohmann::json s;
+  if (std::string e = read_object(dir, sub + "summary.json", s); !e.empty()) return e;
+  if (std::string e = summary_problem(sub + "summary.json", s, model); !e.empty()) return e;
+  if (std::string e = csv_problem(dir, sub + "profile.csv", "theta_over_pi,y,z,tau1,tau2");
+      !e.empty())
+    return e;
+  // A 3D run has a cross-section only when it has one (a pore scene); fig5b needs it then.
+  if (model == common::ModelKind::ThreeD && fs::exists(dir / sub / "cross_section.csv", ec))
+    return csv_problem(dir, sub + "cross_section.csv", "x,y");
+  return {};
+}
+
 std::string label(const nlohmann::json& summary) {
   const std::string model = summary.value("model", "?");
   const int level = summary.value("mesh_level", 0);
@@ -183,7 +286,30 @@ double radius_at_z0(const common::Profile& p) {
   return NAN;
 }
 
+std::string figure_input_problem(const fs::path& dir) {
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) return "not a folder";
+  if (fs::exists(dir / "comparison.json", ec)) {
+    nlohmann::json c;
+    if (std::string e = read_object(dir, "comparison.json", c); !e.empty()) return e;
+    if (std::string e = run_folder_problem(dir, "axisym/", common::ModelKind::Axisym); !e.empty())
+      return e;
+    return run_folder_problem(dir, "threed/", common::ModelKind::ThreeD);
+  }
+  if (!fs::exists(dir / "summary.json", ec)) return "no summary.json or comparison.json";
+  nlohmann::json s;
+  if (std::string e = read_object(dir, "summary.json", s); !e.empty()) return e;
+  // A run folder holds either model; the check below only needs the one it claims.
+  const auto m = s.contains("model") && s["model"].is_string()
+                     ? common::parse_model(s["model"].get<std::string>())
+                     : std::nullopt;
+  return run_folder_problem(dir, "",
+                            m == common::ModelKind::ThreeD ? *m : common::ModelKind::Axisym);
+}
+
 std::string draw_figures(const fs::path& dir) {
+  if (const std::string why = figure_input_problem(dir); !why.empty())
+    return "figures not drawn: " + dir.string() + ": " + why;
   std::vector<Series> series;
   const nlohmann::json comparison = read_json(dir / "comparison.json");
   if (!comparison.is_null()) {
