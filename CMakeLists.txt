@@ -7,7 +7,6 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 option(CAPSULE_TESTS "Build the GoogleTest suite" ON)
-option(CAPSULE_BENCHMARKS "Build the Google Benchmark programs" OFF)
 # On by default: the suite is built where it runs, and the Stokeslet sum, the 3D hot loop,
 # is 4x faster with AVX-512 (rsqrt14 + Newton; threed/single_layer.cpp) than with SSE2.
 # Off for a binary that must run on other CPUs (a plain loop replaces the AVX-512 one).
@@ -51,7 +50,5 @@ if(CAPSULE_TESTS)
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
 endif()
-if(CAPSULE_BENCHMARKS)
-  find_package(benchmark REQUIRED)
-  add_subdirectory(bench)
-endif()
+# Benchmarks are the `capsule bench` subcommand (compare/bench.cpp): a table on the machine
+# at hand, not timed tests.

@@ -24,7 +24,8 @@ bool finite(const std::vector<double>& v) {
 }
 
 int state_size(const common::Scene& s) {
-  if (s.model == common::ModelKind::ThreeD) return 3 * (10 * (1 << (2 * s.mesh)) + 2);
+  if (s.model == common::ModelKind::ThreeD)
+    return 3 * (10 * (1 << (2 * s.mesh + 2)) + 2);  // P2 nodes
   return 2 * axisym::elements_for_level(s.mesh);
 }
 
@@ -55,7 +56,8 @@ std::optional<common::ValidationError> resource_problem(const common::Scene& s) 
   const double capsule_only = threed ? 8.0 * 6.0 * std::pow(state_size(s), 2.0)
                                      : 8.0 * 6.0 * std::pow(state_size(s) + 2.0, 2.0);
   std::string parameter = "--mesh", value = std::to_string(s.mesh);
-  if (capsule_only < 0.5 * need) {
+  const bool wall_by_level = threed && s.wall_mesh == 0.0;  // then --mesh sets the wall too
+  if (capsule_only < 0.5 * need && !wall_by_level) {
     char v[32];
     std::snprintf(v, sizeof v, "%g", threed ? s.wall_mesh : s.size_ratio);
     parameter = threed ? "--wall-mesh" : "--size-ratio", value = v;

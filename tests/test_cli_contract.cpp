@@ -156,20 +156,20 @@ TEST(CliChart, FolderOfAnotherSizeRatioIsRefusedSameOneReused) {
 TEST(CliCamax, ProbesOfAnotherEndTimeAreNotReused) {
   const fs::path cwd = scratch("camax");
   const std::string search =
-      "camax --quiet --size-ratio 1.1 --mesh 1 --bracket 0.05,0.06 --tol 0.4 --out probes ";
+      "camax --quiet --size-ratio 1.1 --mesh 1 --bracket 0.05,0.1 --tol 0.4 --out probes ";
   auto cached = [&] {
     const auto j = nlohmann::json::parse(slurp(cwd / "probes" / "camax.json"));
     int n = 0;
     for (const auto& run : j["runs"]) n += run.value("cached", false);
     return std::pair{n, int(j["runs"].size())};
   };
-  ASSERT_EQ(run_capsule(search + "--t-end 0.3", cwd).status, 0);
+  ASSERT_EQ(run_capsule(search + "--t-end 10", cwd).status, 0);
   const auto first = cached();
   EXPECT_EQ(first.first, 0);
   ASSERT_GT(first.second, 0);
-  ASSERT_EQ(run_capsule(search + "--t-end 0.3", cwd).status, 0);
+  ASSERT_EQ(run_capsule(search + "--t-end 10", cwd).status, 0);
   EXPECT_EQ(cached().first, first.second);  // the same search: every probe reused
-  ASSERT_EQ(run_capsule(search + "--t-end 0.35", cwd).status, 0);
+  ASSERT_EQ(run_capsule(search + "--t-end 10.5", cwd).status, 0);
   EXPECT_EQ(cached().first, 0);  // another end time: none
   fs::remove_all(cwd);
 }

@@ -41,8 +41,8 @@ struct RhsSplit {
 };
 
 /// Bytes of the dense matrices a model of these options holds at once in an implicit run:
-/// the wall self-block and its LU, the capsule-wall blocks, and the Newton Jacobian (the
-/// single-layer matrix, its mass solve and product while SUNDIALS' copy and the LU exist).
+/// the factored wall self-block and the Newton Jacobian set-up (the single-layer matrix,
+/// its mass solve and product while SUNDIALS' copy and the LU exist).
 /// Checked before a run starts, so that a case that cannot fit is refused, not started.
 double memory_estimate(const ModelOptions& o);
 
