@@ -2,6 +2,7 @@
 
 #include <toml++/toml.h>
 #include <charconv>
+#include <nlohmann/json.hpp>
 
 namespace capsule::compare {
 
@@ -94,23 +95,16 @@ std::string case_toml(const common::Scene& s, const std::string& comment) {
   std::string t = "# capsule run --case case.toml reproduces this run";
   if (!comment.empty()) t += "\n# " + comment;
   t += "\n";
-  auto name = [&](const char* key, const std::string& v) { t += key + (" = \"" + v + "\"\n"); };
-  auto num = [&](const char* key, double v) { t += key + (" = " + exact(v) + "\n"); };
-  auto integer = [&](const char* key, int v) { t += key + (" = " + std::to_string(v) + "\n"); };
-  name("model", std::string(common::name(s.model)));
-  name("pore", std::string(common::name(s.pore)));
-  name("scene", std::string(common::name(s.scene)));
-  num("size_ratio", s.size_ratio);
-  num("ca", s.ca);
-  name("law", std::string(common::name(s.law)));
-  num("skalak_c", s.skalak_c);
-  integer("mesh", s.mesh);
-  num("t_end", s.t_end);
-  num("dt", s.dt);
-  integer("threads", s.threads);
-  num("entrance_b", s.entrance_b);
-  num("steady_tol", s.steady_tol);
-  num("wall_mesh", s.wall_mesh);
+  // The scene's JSON (its persisted fields, listed once in common/scene.cpp) as TOML, in the
+  // order of the options.
+  const nlohmann::json j = nlohmann::json::parse(common::scene_to_json(s));
+  for (const SceneField& f : scene_fields()) {
+    const nlohmann::json& v = j.at(f.key);
+    const std::string value = v.is_string()           ? "\"" + v.get<std::string>() + "\""
+                              : v.is_number_integer() ? std::to_string(v.get<long long>())
+                                                      : exact(v.get<double>());
+    t += std::string(f.key) + " = " + value + "\n";
+  }
   return t;
 }
 

@@ -57,8 +57,8 @@ common::Scene case_scene(const common::Scene& base, const ChartCase& c) {
 
 // The shell command of one case; its options come from validated numbers only, written
 // exactly so that the case.toml of the run equals case_scene.
-// When `capsule run` refuses a folder holding another run's files, a re-run of a case
-// (partial/ of an interrupted one) will need --overwrite here.
+// partial/ of an interrupted case is removed before its re-run (run_case), so the run
+// never meets another run's files there and needs no --overwrite.
 std::string case_command(const std::string& program, const common::Scene& base,
                          const ChartCase& c) {
   const common::Scene s = case_scene(base, c);

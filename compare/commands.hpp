@@ -51,9 +51,6 @@ int compare_command(const common::Scene& base, const std::filesystem::path& out)
 int chart_command(const std::string& program, const common::Scene& base,
                   const std::vector<double>& cas, int jobs, const std::filesystem::path& out);
 
-/// Redraws the figures of a run or comparison folder.
-int plot_command(const std::filesystem::path& dir);
-
 /// Prints the performance table of DESIGN section 11.
 int bench_command(bool quick, const std::string& part = "all");
 

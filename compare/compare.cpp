@@ -136,10 +136,4 @@ int compare_command(const common::Scene& base, const fs::path& out) {
   return 0;
 }
 
-int plot_command(const fs::path& dir) {
-  const std::string what = draw_figures(dir);
-  std::printf("%s\n", what.c_str());
-  return what.rfind("figures:", 0) == 0 ? 0 : 1;
-}
-
 }  // namespace capsule::compare

@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "common/io.hpp"
+#include "compare/case_file.hpp"
 #include "compare/commands.hpp"
 #include "compare/figures.hpp"
 #include "support.hpp"
@@ -38,6 +39,10 @@ void fake_probe(const fs::path& search, const common::Scene& s, double ca,
                          {"wall_seconds", 1.0},
                          {"metrics", {{"length", 3.0}}}};
   common::write_text_atomic(dir / "summary.json", j.dump());
+  // A probe counts only with the case.toml that says which case it ran (camax.cpp).
+  common::Scene probe = s;
+  probe.ca = ca;
+  common::write_text_atomic(dir / "case.toml", compare::case_toml(probe));
 }
 
 common::Scene scene(const std::string& model, int level) {
