@@ -132,7 +132,8 @@ void final_shape(const Model& model, const Velocities& vel, common::RunResult& r
   res.profile = profile_of(model);
   res.metrics = common::profile_metrics(res.profile);
   res.velocity = vel.centroid;
-  res.pressure_drop = vel.pressure_drop;
+  // No pore, no extra pressure drop: null in summary.json, not 0.
+  res.pressure_drop = model.options().scene == SceneKind::Extension ? NAN : vel.pressure_drop;
   res.area = res.history.area.back();
   res.volume = res.history.volume.back();
   const Meridian& mer = model.meridian();

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -94,4 +95,34 @@ TEST(CaseFile, RunFolderCaseReproducesTheRun) {
   EXPECT_EQ(jc["size_ratio"], 0.9);
   EXPECT_NE(jc["metrics"]["length"], ja["metrics"]["length"]);
   fs::remove_all(a), fs::remove_all(b), fs::remove_all(c);
+}
+
+// What a summary says agrees with the history it closes: L and L_a of the last sample are
+// the summary's (both from the yz profile, DESIGN section 7), and a scene without a pore
+// has no extra pressure drop (null, not 0).
+TEST(RunSummary, AgreesWithTheLastHistorySample) {
+  const fs::path d = scratch("agree"), e = scratch("ext3d"), f = scratch("extax");
+  ASSERT_EQ(capsule_status("run --quiet --model 3d --mesh 1 --t-end 0.3 --out " + d.string()), 0);
+  const nlohmann::json j = summary(d);
+  std::stringstream history(slurp(d / "history.csv"));
+  std::string line, last;
+  while (std::getline(history, line))
+    if (!line.empty()) last = line;
+  double t, area, volume, length, axial;
+  ASSERT_EQ(std::sscanf(last.c_str(), "%lf,%lf,%lf,%lf,%lf", &t, &area, &volume, &length, &axial),
+            5);
+  EXPECT_NEAR(length, j["metrics"]["length"].get<double>(), 1e-8);
+  EXPECT_NEAR(axial, j["metrics"]["axial_length"].get<double>(), 1e-8);
+  EXPECT_FALSE(j["metrics"]["extra_pressure_drop"].is_null());
+
+  ASSERT_EQ(capsule_status("run --quiet --model 3d --mesh 1 --scene extension --ca 0.01 "
+                           "--t-end 0.2 --out " +
+                           e.string()),
+            0);
+  EXPECT_TRUE(summary(e)["metrics"]["extra_pressure_drop"].is_null());
+  ASSERT_EQ(capsule_status("run --quiet --mesh 2 --scene extension --ca 0.01 --t-end 0.2 --out " +
+                           f.string()),
+            0);
+  EXPECT_TRUE(summary(f)["metrics"]["extra_pressure_drop"].is_null());
+  fs::remove_all(d), fs::remove_all(e), fs::remove_all(f);
 }

@@ -54,7 +54,8 @@ class ThreeDDynamics final : public common::Dynamics {
         pore_(m.options().scene == SceneKind::Pore),
         // Relative to the discrete initial sphere, so that the P2 geometry error is not counted.
         area0_(surface_area(m.mesh())),
-        vol0_(enclosed_volume(m.mesh())) {}
+        vol0_(enclosed_volume(m.mesh())),
+        zero_tau_(m.mesh().nodes(), Eigen::Matrix3d::Zero()) {}
   int state_size() const override { return m_.state_size(); }
   std::vector<double> initial_state() const override {
     const Points x0 = m_.initial_positions();
@@ -80,12 +81,16 @@ class ThreeDDynamics final : public common::Dynamics {
     if (!x.allFinite()) return std::nullopt;
     SurfaceMesh m = m_.mesh();
     m.x = x;
-    const double length = x.col(2).maxCoeff() - x.col(2).minCoeff();
+    // L and L_a as the summary measures them (DESIGN section 7): on the yz profile, not
+    // over the nodes (which differ by the fold amplitude: 2.93841 against 2.93996).
+    const common::ProfileMetrics pm = common::profile_metrics(yz_profile(m, x, zero_tau_, 0.0));
+    const bool cut = std::isfinite(pm.length) && std::isfinite(pm.axial_length);
+    const double nodes_length = x.col(2).maxCoeff() - x.col(2).minCoeff();
     if (pore_) m_.velocities(x);  // v_O and dP of this shape
     return common::SampleValues{surface_area(m) / area0_,
                                 enclosed_volume(m) / vol0_,
-                                length,
-                                length,
+                                cut ? pm.length : nodes_length,
+                                cut ? pm.axial_length : nodes_length,
                                 pore_ ? m_.last_centroid_velocity() : 0.0,
                                 pore_ ? m_.last_pressure_drop() : 0.0};
   }
@@ -96,6 +101,7 @@ class ThreeDDynamics final : public common::Dynamics {
   Model& m_;
   bool pore_;
   double area0_, vol0_;
+  std::vector<Eigen::Matrix3d> zero_tau_;  // the profile cut needs no tensions here
 };
 
 // Positions, velocity, load and tension of one shape as result.h5 datasets under `group`.
@@ -173,7 +179,9 @@ void final_shape(const Model& model, const Points& x, common::RunResult& res) {
   res.note = "compression zones from tau2 averaged over 12 profile points (about two elements)";
   res.cross_section = cross_section(m, x, zc);
   res.velocity = res.history.velocity.back();
-  res.pressure_drop = res.history.pressure_drop.back();
+  // No pore, no extra pressure drop: null in summary.json, not 0.
+  const bool pore = model.options().scene == SceneKind::Pore;
+  res.pressure_drop = pore ? res.history.pressure_drop.back() : NAN;
   res.area = res.history.area.back();
   res.volume = res.history.volume.back();
   if (model.options().scene == SceneKind::Shear) res.extra_metrics = shear_metrics(m, x);
