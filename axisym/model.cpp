@@ -1,5 +1,6 @@
 #include "axisym/model.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -39,8 +40,12 @@ double element_area(const BoundaryElement& e) {
 namespace {
 
 // The wall element size near the capsule: a fraction of the capsule element length.
+// Never below 0.01 ell: the wall sees the capsule from at least the film's distance, and a
+// tiny capsule (a = 1e-3) would otherwise get 27000 wall unknowns and 12 GB of dense
+// matrices for nothing. The floor binds only for a < 0.14 at level 3.
 double wall_fine_size(const ModelOptions& o) {
-  return o.wall_fine > 0.0 ? o.wall_fine : std::min(0.2, 1.5 * pi * o.a / o.elements);
+  if (o.wall_fine > 0.0) return o.wall_fine;
+  return std::clamp(1.5 * pi * o.a / o.elements, 0.01, 0.2);
 }
 
 // Axial nodes of the pore wall: fine over the capsule, graded to 0.5 towards |z| = Z.

@@ -179,7 +179,6 @@ TEST(RunFolder, DamagedCheckpointIsRefusedAndKept) {
 
 TEST(RunFolder, CasesThatCannotRunAreRefusedUpFront) {
   const fs::path d = scratch("refused");
-  expect_refused(run_capsule("run --quiet --size-ratio 1e-4 --out " + d.string()), "--size-ratio");
   expect_refused(run_capsule("run --quiet --model 3d --mesh 5 --out " + d.string()), "--mesh");
   expect_refused(run_capsule("run --quiet --dt 1e-7 --out " + d.string()), "--dt");
   expect_refused(run_capsule("run --quiet --out ''"), "--out");
