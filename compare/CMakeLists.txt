@@ -3,9 +3,6 @@ add_library(capsule_compare STATIC bench.cpp camax.cpp camax_table.cpp chart.cpp
   compare.cpp figures.cpp gnuplot.cpp jobs.cpp study.cpp case_file.cpp cli.cpp cli_run.cpp
   cli_camax.cpp cli_compare.cpp cli_study.cpp cli_tools.cpp run_checks.cpp)
 target_include_directories(capsule_compare PUBLIC ${PROJECT_SOURCE_DIR})
-# CLI11 and nlohmann::json are header-only and heavy; every cli_*.cpp includes the first.
-target_precompile_headers(capsule_compare PRIVATE <CLI/CLI.hpp> <nlohmann/json.hpp>
-  <Eigen/Dense>)
 target_link_libraries(capsule_compare PUBLIC capsule_axisym capsule_threed capsule_common
   nlohmann_json::nlohmann_json CLI11::CLI11 PRIVATE OpenMP::OpenMP_CXX tomlplusplus::tomlplusplus)
 # The gnuplot templates are read at run time from the source tree (data/gnuplot), so that
