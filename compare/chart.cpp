@@ -113,40 +113,12 @@ double metric(const nlohmann::json& s, const char* name) {
 
 }  // namespace
 
-int chart_command(const std::string& program, const common::Scene& base,
-                  const std::vector<double>& cas, int jobs, const fs::path& out) {
-  std::vector<ChartCase> todo, all;
-  for (double ca : cas)
-    for (const char* model : {"axisym", "3d"}) {
-      ChartCase c{ca, model,
-                  out / case_name(ca) / (std::string(model) == "3d" ? "threed" : "axisym")};
-      all.push_back(c);
-      if (read_summary(c.dir).is_null()) {
-        todo.push_back(c);
-        continue;
-      }
-      // A folder made for another chart (another a/ell, law, C, mesh or t_end) is refused
-      // rather than re-run: chart.csv describes one chart, and re-running would throw away
-      // finished cases (minutes each in 3D) over one mistyped option.
-      if (const std::string why = foreign_case(base, c); !why.empty())
-        return input_error("compare", "--out: " + out.string() +
-                                          " is not allowed; allowed: a new folder or one of a "
-                                          "chart with the same parameters (" +
-                                          why + ")");
-    }
-  if (!base.quiet)
-    std::fprintf(stderr, "chart: %zu cases, %zu to run (%zu finished before), %d at a time\n",
-                 all.size(), todo.size(), all.size() - todo.size(), jobs);
-  // 3D cases first: they are the long ones, so the axisymmetric ones fill the gaps.
-  std::stable_partition(todo.begin(), todo.end(),
-                        [](const ChartCase& c) { return c.model == "3d"; });
-  std::vector<std::function<bool()>> cases;
-  for (const ChartCase& c : todo)
-    cases.push_back([&program, &base, c] { return run_case(program, base, c); });
-  const std::vector<bool> ok = run_jobs(cases, jobs);
-  const int failures = int(std::count(ok.begin(), ok.end(), false));
+namespace {
 
-  // chart.csv: one row per Ca, both models side by side, and the wall-time ratio.
+// chart.csv: one row per Ca, both models side by side, and the wall-time ratio; returns
+// its columns.
+std::vector<std::vector<double>> write_chart_csv(const fs::path& out,
+                                                 const std::vector<double>& cas) {
   std::vector<std::vector<double>> cols(14);
   for (double ca : cas) {
     const nlohmann::json a = read_summary(out / case_name(ca) / "axisym");
@@ -186,6 +158,45 @@ int chart_command(const std::string& program, const common::Scene& base,
                      "velocity_axisym", "velocity_3d", "tau1_max_axisym", "tau1_max_3d",
                      "steady_axisym", "steady_3d", "wall_s_axisym", "wall_s_3d", "speed_ratio"},
                     clean);
+  return clean;
+}
+
+}  // namespace
+
+int chart_command(const std::string& program, const common::Scene& base,
+                  const std::vector<double>& cas, int jobs, const fs::path& out) {
+  std::vector<ChartCase> todo, all;
+  for (double ca : cas)
+    for (const char* model : {"axisym", "3d"}) {
+      ChartCase c{ca, model,
+                  out / case_name(ca) / (std::string(model) == "3d" ? "threed" : "axisym")};
+      all.push_back(c);
+      if (read_summary(c.dir).is_null()) {
+        todo.push_back(c);
+        continue;
+      }
+      // A folder made for another chart (another a/ell, law, C, mesh or t_end) is refused
+      // rather than re-run: chart.csv describes one chart, and re-running would throw away
+      // finished cases (minutes each in 3D) over one mistyped option.
+      if (const std::string why = foreign_case(base, c); !why.empty())
+        return input_error("compare", "--out: " + out.string() +
+                                          " is not allowed; allowed: a new folder or one of a "
+                                          "chart with the same parameters (" +
+                                          why + ")");
+    }
+  if (!base.quiet)
+    std::fprintf(stderr, "chart: %zu cases, %zu to run (%zu finished before), %d at a time\n",
+                 all.size(), todo.size(), all.size() - todo.size(), jobs);
+  // 3D cases first: they are the long ones, so the axisymmetric ones fill the gaps.
+  std::stable_partition(todo.begin(), todo.end(),
+                        [](const ChartCase& c) { return c.model == "3d"; });
+  std::vector<std::function<bool()>> cases;
+  for (const ChartCase& c : todo)
+    cases.push_back([&program, &base, c] { return run_case(program, base, c); });
+  const std::vector<bool> ok = run_jobs(cases, jobs);
+  const int failures = int(std::count(ok.begin(), ok.end(), false));
+
+  const std::vector<std::vector<double>> clean = write_chart_csv(out, cas);
   const bool plotted = render_figures(
       out, "chart.gp", "# written by capsule compare --chart; redraw with `gnuplot chart.gp`",
       {{"chart",
