@@ -50,6 +50,16 @@ int default_restart_steps(int mesh_level) {
   return steps[std::clamp(mesh_level, 1, 5)];
 }
 
+common::IntegrationDefaults integration_defaults(int mesh_level) {
+  return {"axisym",
+          1e-5,
+          1e-7,
+          default_restart_steps(mesh_level),
+          1000000,
+          200000,
+          common::LinearSolver::SundialsDense};
+}
+
 namespace {
 
 bool state_valid(const Model& m) {
@@ -110,23 +120,6 @@ class AxisymDynamics final : public common::Dynamics {
   Velocities last_;
 };
 
-common::Integration integration(const common::Scene& s, const RunControl& control) {
-  common::Integration how;
-  how.label = "axisym";
-  how.t_end = s.t_end;
-  how.model_jacobian = control.model_jacobian;
-  how.rtol = control.rtol > 0 ? control.rtol : 1e-5;
-  how.atol = control.atol > 0 ? control.atol : 1e-7;
-  how.restart_steps =
-      control.restart_steps > 0 ? control.restart_steps : default_restart_steps(s.mesh);
-  if (s.dt > 0.0) {
-    how.stepper = common::Stepper::ExplicitFixed;
-    how.dt = s.dt;
-    how.max_steps = 1000000;
-  }
-  return how;
-}
-
 // Profile, metrics and shape datasets of the final state of a run that did not diverge.
 void final_shape(const Model& model, const Velocities& vel, common::RunResult& res) {
   res.profile = profile_of(model);
@@ -168,7 +161,8 @@ common::RunResult run(const common::Scene& s, const RunControl& control,
   res.capsule_elements = model.meridian().elements();
   res.wall_nodes = model.boundary().size();
   common::DriverResult d =
-      common::drive(dyn, integration(s, control), c, common::scene_to_json(s), from);
+      common::drive(dyn, common::integration(integration_defaults(s.mesh), s.t_end, s.dt, control),
+                    c, common::scene_to_json(s), from);
   common::fill_from_driver(res, std::move(d));
   // On divergence the last finite shape stays out of the outputs.
   if (res.outcome != common::Outcome::Diverged) final_shape(model, dyn.last_velocities(), res);

@@ -407,6 +407,26 @@ DriverResult drive(Dynamics& m, const Integration& how, const RunControl& contro
   return run.run(from == nullptr);
 }
 
+Integration integration(const IntegrationDefaults& d, double t_end, double dt,
+                        const RunControl& control) {
+  Integration how;
+  how.label = d.label;
+  how.t_end = t_end;
+  how.model_jacobian = control.model_jacobian;
+  how.rtol = control.rtol > 0 ? control.rtol : d.rtol;
+  how.atol = control.atol > 0 ? control.atol : d.atol;
+  how.restart_steps = control.restart_steps > 0 ? control.restart_steps : d.restart_steps;
+  how.linear_solver = d.linear_solver;
+  if (dt > 0.0) {
+    how.stepper = Stepper::ExplicitFixed, how.dt = dt, how.max_steps = d.max_fixed_steps;
+  } else if (control.implicit) {
+    how.stepper = Stepper::Bdf, how.max_steps = d.max_bdf_steps;
+  } else {
+    how.stepper = Stepper::ExplicitAdaptive, how.max_steps = d.max_fixed_steps;
+  }
+  return how;
+}
+
 void fill_from_driver(RunResult& r, DriverResult&& d) {
   r.outcome = d.outcome;
   r.time = d.time;

@@ -84,6 +84,21 @@ struct RunControl {
   double snapshot_interval = 0.0;
 };
 
+/// A model's integration defaults, for what RunControl leaves at 0.
+struct IntegrationDefaults {
+  const char* label;
+  double rtol, atol;
+  int restart_steps;     // by mesh level
+  long max_fixed_steps;  // explicit steps (a fixed --dt beyond this is refused up front)
+  long max_bdf_steps;
+  LinearSolver linear_solver;
+};
+
+/// The integration of a run: BDF (or explicit adaptive when control.implicit is false) when
+/// dt is 0, a fixed explicit step otherwise; tolerances and restarts from control where set.
+Integration integration(const IntegrationDefaults& d, double t_end, double dt,
+                        const RunControl& control);
+
 /// What the driver hands back to the model, which turns the final state into results.
 struct DriverResult {
   Outcome outcome = Outcome::TimeLimit;

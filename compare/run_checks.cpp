@@ -34,8 +34,9 @@ int state_size(const common::Scene& s) {
 std::optional<common::ValidationError> resource_problem(const common::Scene& s) {
   const bool threed = s.model == common::ModelKind::ThreeD;
   if (s.dt > 0.0) {
-    // The step limits the run functions give SUNDIALS (axisym/run.cpp, threed/run.cpp).
-    const double max_steps = threed ? 1e7 : 1e6;
+    const double max_steps = static_cast<double>(
+        (threed ? threed::integration_defaults(s.mesh) : axisym::integration_defaults(s.mesh))
+            .max_fixed_steps);
     if (s.t_end / s.dt > max_steps) {
       char allowed[160];
       std::snprintf(allowed, sizeof allowed,

@@ -44,6 +44,17 @@ int default_restart_steps(int mesh_level) {
   return steps[std::clamp(mesh_level, 1, 5)];
 }
 
+common::IntegrationDefaults integration_defaults(int mesh_level) {
+  // Eigen's blocked LU: SUNDIALS' own dense LU is unblocked and dominated the level-2 run.
+  return {"3d",
+          1e-4,
+          1e-6,
+          default_restart_steps(mesh_level),
+          10000000,
+          1000000,
+          common::LinearSolver::EigenLu};
+}
+
 namespace {
 
 // The model as the run driver sees it.
@@ -127,29 +138,6 @@ void append_shape_datasets(std::vector<common::H5Dataset>& out, const std::strin
   out.push_back({group + "/tension", {nsz, 9}, tens, {}});
 }
 
-common::Integration integration(const common::Scene& s, const RunControl& control) {
-  common::Integration how;
-  how.label = "3d";
-  how.t_end = s.t_end;
-  how.rtol = control.rtol > 0 ? control.rtol : 1e-4;
-  how.atol = control.atol > 0 ? control.atol : 1e-6;
-  how.restart_steps =
-      control.restart_steps > 0 ? control.restart_steps : default_restart_steps(s.mesh);
-  if (s.dt > 0.0) {
-    how.stepper = common::Stepper::ExplicitFixed;
-    how.dt = s.dt;
-    how.max_steps = 10000000;
-  } else if (control.implicit) {
-    how.stepper = common::Stepper::Bdf;
-    how.linear_solver = common::LinearSolver::EigenLu;
-    how.max_steps = 1000000;
-  } else {
-    how.stepper = common::Stepper::ExplicitAdaptive;
-    how.max_steps = 10000000;
-  }
-  return how;
-}
-
 // Taylor deformation in the shear plane (x, y) from the inertia ellipsoid, and its
 // inclination (over pi) to the flow direction.
 std::vector<std::pair<std::string, double>> shear_metrics(const SurfaceMesh& m, const Points& x) {
@@ -227,7 +215,8 @@ common::RunResult run(const common::Scene& s, const RunControl& control,
   res.capsule_elements = model.mesh().elements();
   res.wall_nodes = model.wall().nodes();
   common::DriverResult d =
-      common::drive(dyn, integration(s, control), c, common::scene_to_json(s), from);
+      common::drive(dyn, common::integration(integration_defaults(s.mesh), s.t_end, s.dt, control),
+                    c, common::scene_to_json(s), from);
   std::vector<common::Snapshot> snapshots = std::move(d.snapshots);
   common::fill_from_driver(res, std::move(d));
   const Points x = Eigen::Map<const Points>(res.state.data(), model.mesh().nodes(), 3);

@@ -19,6 +19,9 @@ using RunControl = common::RunControl;
 /// Internal steps per integrator restart when RunControl::restart_steps is 0.
 int default_restart_steps(int mesh_level);
 
+/// Tolerances, restarts, step limits and linear solver of this model's runs.
+common::IntegrationDefaults integration_defaults(int mesh_level);
+
 /// Runs the scene to its outcome (from checkpoint `from` if given). The scene must have
 /// passed common::validate.
 common::RunResult run(const common::Scene& s, const RunControl& control = {},
