@@ -39,6 +39,35 @@ Meridian::Meridian(int n, double a)
         gauss_r0_[row] = a * std::sin((el + g.x[k]) * h_ / a);
       }
   }
+  // The same for the volume's 6-point rule (integrate): r and dz/dS at its points.
+  const common::Rule1D& g6 = common::gauss_legendre(6);
+  const int n6 = n * g6.size();
+  vol_r_.resize(n6, n + 1), vol_dz_.resize(n6, n + 1), vol_w_.resize(n6);
+  for (int j = 0; j <= n; ++j) {
+    Eigen::VectorXd e = Eigen::VectorXd::Zero(n + 1);
+    e[j] = 1.0;
+    const Eigen::VectorXd me = spline_.second_derivatives(e, Parity::Even);
+    const Eigen::VectorXd mo = spline_.second_derivatives(e, Parity::Odd);
+    for (int el = 0; el < n; ++el)
+      for (int k = 0; k < g6.size(); ++k) {
+        const int row = el * g6.size() + k;
+        vol_dz_(row, j) = spline_eval(e[el], e[el + 1], me[el], me[el + 1], h_, g6.x[k]).dy;
+        vol_r_(row, j) = spline_eval(e[el], e[el + 1], mo[el], mo[el + 1], h_, g6.x[k]).y;
+        vol_w_[row] = h_ * g6.w[k];
+      }
+  }
+}
+
+Eigen::VectorXd Meridian::volume_gradient() const {
+  // V = -pi sum_g w_g r_g^2 dz_g, with r_g and dz_g linear in the node values.
+  const Eigen::Map<const Eigen::VectorXd> z(z_.data(), n_ + 1), r(r_.data(), n_ + 1);
+  const Eigen::ArrayXd rg = vol_r_ * r, dzg = vol_dz_ * z;
+  const Eigen::VectorXd dz = -pi * (vol_dz_.transpose() * (vol_w_.array() * rg * rg).matrix());
+  Eigen::VectorXd dr = -2.0 * pi * (vol_r_.transpose() * (vol_w_.array() * rg * dzg).matrix());
+  dr[0] = dr[n_] = 0.0;  // the axis nodes stay on the axis
+  Eigen::VectorXd g(2 * (n_ + 1));
+  for (int k = 0; k <= n_; ++k) g[2 * k] = dz[k], g[2 * k + 1] = dr[k];
+  return g;
 }
 
 void Meridian::set_shape(const double* z, const double* r) {

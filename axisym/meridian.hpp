@@ -51,6 +51,9 @@ class Meridian {
 
   double area() const;
   double volume() const;
+  /// dV/d(node coordinates), interleaved (z_k, r_k), zero for r on the axis: the exact
+  /// gradient of volume(), so that v . gradient is the volume rate of node velocities v.
+  Eigen::VectorXd volume_gradient() const;
   double centroid_z() const;
 
   const std::vector<double>& z() const { return z_; }
@@ -71,6 +74,8 @@ class Meridian {
   // Spline basis at the Gauss points of all elements (rows) for each node value (columns):
   // values and S-derivatives, even (z) and odd (r) parity; weights h w_g; r0 there.
   Eigen::MatrixXd val_even_, der_even_, val_odd_, der_odd_;
+  Eigen::MatrixXd vol_r_, vol_dz_;  // r and dz/dS at the points of volume()'s rule
+  Eigen::VectorXd vol_w_;
   Eigen::VectorXd gauss_w_, gauss_r0_;
 };
 

@@ -256,6 +256,11 @@ Velocities Model::velocities() {
     out.pressure_drop = pressure_weights(vinf).dot(q) / ca;
   }
   v[1] = v[2 * n_ + 1] = 0.0;  // no radial velocity on the axis
+  // The discrete flow leaks volume (1.5e-5 of it per unit time at level 3, 9e-4 at level 1,
+  // none measurable at level 5), so no state of the unconstrained model is steady. Remove
+  // the smallest node velocity that carries the net flux: v -= (g.v / g.g) g, g = dV/dx.
+  const Eigen::VectorXd g = mer_.volume_gradient();
+  v -= (g.dot(v) / g.squaredNorm()) * g;
   out.vz.resize(n_ + 1), out.vr.resize(n_ + 1);
   for (int k = 0; k <= n_; ++k) out.vz[k] = v[2 * k], out.vr[k] = v[2 * k + 1];
   out.centroid = centroid_weights().dot(v);
@@ -287,6 +292,10 @@ void Model::jacobian(const double* y, Eigen::MatrixXd& jac) {
     if (o_.scene == SceneKind::Extension) jn(2 * k, 2 * k) += 1.0, jn(2 * k + 1, 2 * k + 1) -= 0.5;
   }
   jn.row(1).setZero(), jn.row(2 * n_ + 1).setZero();
+  {  // the flux removal of velocities(), with the gradient frozen
+    const Eigen::VectorXd gv = mer_.volume_gradient();
+    jn -= gv * ((gv.transpose() * jn) / gv.squaredNorm());
+  }
   if (o_.scene != SceneKind::Entrance) {  // minus the centroid velocity on axial components
     const Eigen::RowVectorXd wj = centroid_weights().transpose() * jn;
     for (int k = 0; k < nn; ++k) jn.row(2 * k) -= wj;

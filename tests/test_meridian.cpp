@@ -99,3 +99,41 @@ TEST(Meridian, SpheroidAreaVolumeAndCurvature) {
     EXPECT_NEAR(s.kappa2[k], 1 / 1.3, 1e-3) << k;
   }
 }
+
+TEST(Meridian, VolumeGradientIsTheDerivativeOfTheVolume) {
+  // The flux removal of the axisymmetric model rests on g = dV/dx being the exact gradient
+  // of volume(): compared with central differences on a non-symmetric shape.
+  const int n = 16;
+  Meridian m(n, 1.0);
+  std::vector<double> z(n + 1), r(n + 1);
+  for (int i = 0; i <= n; ++i) {
+    const double s = pi * i / n;
+    z[i] = 1.3 * std::cos(s) + 0.1 * std::sin(2 * s),
+    r[i] = 0.8 * std::sin(s) * (1 + 0.2 * std::cos(s));
+  }
+  m.set_shape(z.data(), r.data());
+  const Eigen::VectorXd g = m.volume_gradient();
+  ASSERT_EQ(g.size(), 2 * (n + 1));
+  const double h = 1e-6;
+  double worst = 0.0;
+  for (int k = 0; k <= n; ++k)
+    for (int c = 0; c < 2; ++c) {
+      if (c == 1 && (k == 0 || k == n)) {
+        EXPECT_EQ(g[2 * k + 1], 0.0);  // r stays 0 on the axis
+        continue;
+      }
+      std::vector<double>& v = c == 0 ? z : r;
+      Meridian mp(n, 1.0), mm(n, 1.0);
+      v[k] += h;
+      mp.set_shape(z.data(), r.data());
+      v[k] -= 2 * h;
+      mm.set_shape(z.data(), r.data());
+      v[k] += h;
+      worst = std::max(worst, std::abs((mp.volume() - mm.volume()) / (2 * h) - g[2 * k + c]));
+    }
+  EXPECT_LT(worst, 1e-8);
+  // Translation along the axis does not change the volume.
+  double axial = 0.0;
+  for (int k = 0; k <= n; ++k) axial += g[2 * k];
+  EXPECT_NEAR(axial, 0.0, 1e-12);
+}
