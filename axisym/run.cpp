@@ -73,6 +73,20 @@ bool state_valid(const Model& m) {
   return true;
 }
 
+// The largest normal velocity of the nodes, |(ydot - frame e_z) . n|, with n = (dr, -dz) /
+// |dx/dS| the outward normal of the spline; ydot in the state's layout.
+double node_normal_velocity(const Meridian& mer, const double* ydot, double frame) {
+  double worst = 0.0;
+  const int n = mer.elements();
+  for (int i = 0; i <= n; ++i) {
+    const MeridianPoint p = i < n ? mer.eval(i, 0.0) : mer.eval(n - 1, 1.0);
+    const double vz = (i == 0 ? ydot[0] : i == n ? ydot[2 * n - 1] : ydot[2 * i - 1]) - frame;
+    const double vr = i == 0 || i == n ? 0.0 : ydot[2 * i];
+    worst = std::max(worst, std::abs(vz * p.dr - vr * p.dz) / std::hypot(p.dz, p.dr));
+  }
+  return worst;
+}
+
 // The model as the run driver sees it.
 class AxisymDynamics final : public common::Dynamics {
  public:
@@ -107,6 +121,13 @@ class AxisymDynamics final : public common::Dynamics {
                                 mer.z().front() - mer.z().back(),
                                 last_.centroid,
                                 last_.pressure_drop};
+  }
+  // The pore and extension scenes move in the capsule's frame; the entrance follows the
+  // capsule in the lab, at the centroid velocity of the last sample.
+  double normal_velocity(const double* y, const double* ydot) override {
+    m_.unpack(y);
+    const double frame = m_.options().scene == SceneKind::Entrance ? last_.centroid : 0.0;
+    return node_normal_velocity(m_.meridian(), ydot, frame);
   }
   // The entrance scene is steady only once the capsule is wholly inside the tube.
   bool counts_for_outcome() const override {
@@ -148,7 +169,9 @@ common::RunResult run(const common::Scene& s, const RunControl& control,
   Model model(model_options(s));
   AxisymDynamics dyn(model);
   common::RunControl c = control;
-  c.criteria.steady_area_tol = s.steady_tol;  // the scene decides; RunControl holds the rest
+  c.criteria.steady_criterion = s.steady_criterion;
+  c.criteria.steady_tol =
+      common::steady_tolerance(s);  // the scene decides; RunControl holds the rest
   if (c.criteria.max_length > 1e8) c.criteria.max_length = 8.0 * model.options().a + 4.0;
   c.snapshot_interval = 0.0;
   if (s.quiet) c.progress = nullptr;

@@ -32,6 +32,8 @@ void write_checkpoint(const fs::path& dir, const Checkpoint& cp) {
     sets.push_back({"snapshots/" + std::to_string(k), {s.state.size()}, s.state, {}});
     sets.push_back({"snapshots/t" + std::to_string(k), {1}, {s.t}, {}});
   }
+  if (!cp.jacobian_state.empty())
+    sets.push_back({"jacobian_state", {cp.jacobian_state.size()}, cp.jacobian_state, {}});
   write_h5(dir / kFile,
            {{"scene", cp.scene_json},
             {"t", cp.t},
@@ -41,7 +43,8 @@ void write_checkpoint(const fs::path& dir, const Checkpoint& cp) {
             {"rhs_evaluations", cp.rhs},
             {"restart_steps", static_cast<long>(cp.restart_steps)},
             {"checkpoints", static_cast<long>(cp.written)},
-            {"snapshots", static_cast<long>(cp.snapshots.size())}},
+            {"snapshots", static_cast<long>(cp.snapshots.size())},
+            {"jacobian_state", static_cast<long>(!cp.jacobian_state.empty())}},
            sets);
 }
 
@@ -61,6 +64,8 @@ Checkpoint read_checkpoint(const fs::path& dir) {
   for (long k = 0; k < nsnap; ++k)
     names.push_back("snapshots/" + std::to_string(k)),
         names.push_back("snapshots/t" + std::to_string(k));
+  const bool has_jacobian = head.attrs.count("jacobian_state") && num("jacobian_state") != 0.0;
+  if (has_jacobian) names.push_back("jacobian_state");
   const H5Contents c = read_h5(file, names);
   Checkpoint cp;
   if (const auto it = head.attrs.find("scene");
@@ -80,6 +85,9 @@ Checkpoint read_checkpoint(const fs::path& dir) {
   for (long k = 0; k < nsnap; ++k)
     cp.snapshots.push_back({c.datasets.at("snapshots/t" + std::to_string(k)).data.at(0),
                             c.datasets.at("snapshots/" + std::to_string(k)).data});
+  if (has_jacobian) cp.jacobian_state = c.datasets.at("jacobian_state").data;
+  if (!cp.jacobian_state.empty() && cp.jacobian_state.size() != cp.y.size())
+    throw std::runtime_error(file.string() + ": jacobian_state and y differ in size");
   return cp;
 }
 

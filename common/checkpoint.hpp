@@ -4,7 +4,8 @@
 //   attributes: scene (JSON of the case), t, h (next step), wall_seconds, steps,
 //               rhs_evaluations, restart_steps, checkpoints, snapshots
 //   datasets:   y (state), history/<column> (the History columns, plus `counted`: 1 where
-//               the sample counted for the outcome), snapshots/K and snapshots/tK
+//               the sample counted for the outcome), snapshots/K and snapshots/tK,
+//               jacobian_state (when the attribute jacobian_state is 1)
 
 #include <filesystem>
 #include <optional>
@@ -30,6 +31,10 @@ struct Checkpoint {
   History history;
   std::vector<char> counted;  // per history sample: did it count for the outcome
   std::vector<Snapshot> snapshots;
+  /// The state at which the Jacobian in use was evaluated (empty: none yet). The driver
+  /// keeps that Jacobian across a restart; a resumed run evaluates it again here, so that
+  /// it integrates with the same matrix as the uninterrupted run.
+  std::vector<double> jacobian_state;
 };
 
 /// Writes dir/checkpoint.h5 atomically (the folder must exist).

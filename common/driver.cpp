@@ -30,17 +30,41 @@ double seconds_since(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
+// What the SUNDIALS callbacks see: the model, and the last model Jacobian with the state it
+// was evaluated at. A restart (ReInit) makes CVODE ask for a fresh Jacobian at its first
+// step; the one in use is handed back instead (at 3D level 3 a Jacobian costs 11 s, and
+// the restarts for checkpoints came every 10 steps).
+struct CallbackData {
+  Dynamics* model;
+  std::vector<double> jac, jac_state;
+  bool reuse_next = false;
+};
+
 // --- SUNDIALS callbacks: the model says false, the integrator hears "recoverable" (1).
 
 int rhs_callback(sunrealtype, N_Vector y, N_Vector ydot, void* data) {
-  return static_cast<Dynamics*>(data)->rhs(N_VGetArrayPointer(y), N_VGetArrayPointer(ydot)) ? 0 : 1;
+  return static_cast<CallbackData*>(data)->model->rhs(N_VGetArrayPointer(y),
+                                                      N_VGetArrayPointer(ydot))
+             ? 0
+             : 1;
 }
 
 int jacobian_callback(sunrealtype, N_Vector y, N_Vector, SUNMatrix jac, void* data, N_Vector,
                       N_Vector, N_Vector) {
-  return static_cast<Dynamics*>(data)->jacobian(N_VGetArrayPointer(y), SUNDenseMatrix_Data(jac))
-             ? 0
-             : 1;
+  auto* d = static_cast<CallbackData*>(data);
+  double* out = SUNDenseMatrix_Data(jac);
+  const bool reuse = d->reuse_next && !d->jac.empty();
+  d->reuse_next = false;
+  if (reuse) {
+    std::copy(d->jac.begin(), d->jac.end(), out);
+    return 0;
+  }
+  const double* x = N_VGetArrayPointer(y);
+  if (!d->model->jacobian(x, out)) return 1;
+  const auto n = static_cast<std::size_t>(N_VGetLength(y));
+  d->jac.assign(out, out + n * n);
+  d->jac_state.assign(x, x + n);
+  return 0;
 }
 
 // Integrator failures are outcomes (diverged), reported in summary.json, not on stderr.
@@ -82,9 +106,12 @@ SUNLinearSolver eigen_lu_solver(SUNContext ctx) {
 // The SUNDIALS objects of one run, freed in reverse order of creation (RAII).
 class Integrator {
  public:
+  /// jacobian_state (a resumed run): the state of the Jacobian the checkpointed run was
+  /// using, evaluated again here and used at the first step.
   Integrator(Dynamics& m, const Integration& how, double t0, const std::vector<double>& y0,
-             double first_step)
+             double first_step, const std::vector<double>& jacobian_state)
       : how_(how) {
+    cb_.model = &m;
     if (SUNContext_Create(nullptr, &ctx_) != 0) throw std::runtime_error("SUNContext_Create");
     const int n = m.state_size();
     y_ = N_VNew_Serial(n, ctx_);
@@ -93,7 +120,7 @@ class Integrator {
       cvode_ = CVodeCreate(CV_BDF, ctx_);
       CVodeInit(cvode_, rhs_callback, t0, y_);
       CVodeSStolerances(cvode_, how.rtol, how.atol);
-      CVodeSetUserData(cvode_, &m);
+      CVodeSetUserData(cvode_, &cb_);
       CVodeSetMaxNumSteps(cvode_, how.max_steps);
       CVodeSetErrHandlerFn(cvode_, keep_message, &message_);
       jac_ = SUNDenseMatrix(n, n, ctx_);
@@ -102,9 +129,16 @@ class Integrator {
       CVodeSetLinearSolver(cvode_, ls_, jac_);
       if (how.model_jacobian) CVodeSetJacFn(cvode_, jacobian_callback);
       if (first_step > 0) CVodeSetInitStep(cvode_, first_step);
+      if (how.model_jacobian && !jacobian_state.empty()) {
+        cb_.jac.resize(static_cast<std::size_t>(n) * n);
+        if (m.jacobian(jacobian_state.data(), cb_.jac.data()))
+          cb_.jac_state = jacobian_state, cb_.reuse_next = true;
+        else
+          cb_.jac.clear();
+      }
     } else {
       erk_ = ERKStepCreate(rhs_callback, t0, y_, ctx_);
-      ERKStepSetUserData(erk_, &m);
+      ERKStepSetUserData(erk_, &cb_);
       ERKStepSetMaxNumSteps(erk_, how.max_steps);
       ERKStepSetErrHandlerFn(erk_, keep_message, &message_);
       if (how.stepper == Stepper::ExplicitFixed) {
@@ -120,6 +154,7 @@ class Integrator {
     if (erk_) ERKStepFree(&erk_);
     if (ls_) SUNLinSolFree(ls_);
     if (jac_) SUNMatDestroy(jac_);
+    if (dky_) N_VDestroy(dky_);
     if (y_) N_VDestroy(y_);
     if (ctx_) SUNContext_Free(&ctx_);
   }
@@ -153,18 +188,31 @@ class Integrator {
     if (cvode_) {
       CVodeReInit(cvode_, t, y_);
       CVodeSetInitStep(cvode_, h);
+      cb_.reuse_next = how_.model_jacobian;
     } else {
       ERKStepReInit(erk_, rhs_callback, t, y_);
       if (how_.stepper != Stepper::ExplicitFixed) ERKStepSetInitStep(erk_, h);
     }
   }
   const double* y() const { return N_VGetArrayPointer(y_); }
+  /// dy/dt of the integrator's solution at t (within the last step); false before the first.
+  bool derivative(double t, double* out) {
+    if (steps() == 0) return false;
+    if (!dky_) dky_ = N_VNew_Serial(N_VGetLength(y_), ctx_);
+    const int flag = cvode_ ? CVodeGetDky(cvode_, t, 1, dky_) : ERKStepGetDky(erk_, t, 1, dky_);
+    if (flag != 0) return false;
+    std::copy_n(N_VGetArrayPointer(dky_), N_VGetLength(y_), out);
+    return true;
+  }
   const std::string& message() const { return message_; }
+  /// The state of the model Jacobian in use (empty before the first one).
+  const std::vector<double>& jacobian_state() const { return cb_.jac_state; }
 
  private:
   Integration how_;
+  CallbackData cb_;
   SUNContext ctx_ = nullptr;
-  N_Vector y_ = nullptr;
+  N_Vector y_ = nullptr, dky_ = nullptr;
   SUNMatrix jac_ = nullptr;
   SUNLinearSolver ls_ = nullptr;
   void* cvode_ = nullptr;
@@ -247,7 +295,8 @@ class DriverRun {
         restart_steps_(from ? from->restart_steps : how.restart_steps),
         steps_before_(from ? from->steps : 0),
         rhs_before_(from ? from->rhs : 0),
-        integ_(m, how, t_, start_state(m, from), from ? from->h : 0.0),
+        integ_(m, how, t_, start_state(m, from), from ? from->h : 0.0,
+               from ? from->jacobian_state : std::vector<double>{}),
         detector_(control.criteria),
         snapshot_every_(
             control.snapshot_interval > 0
@@ -278,6 +327,7 @@ class DriverRun {
       report();
     }
     res_.outcome = outcome_.value_or(Outcome::TimeLimit);
+    res_.steady_residual = detector_.steady_residual();
     res_.time = t_;
     res_.steps = total_steps();
     res_.rhs_evaluations = total_rhs();
@@ -302,25 +352,32 @@ class DriverRun {
     for (std::size_t i = 0; i < res_.history.t.size(); ++i)
       if (counted_[i])
         detector_.add({res_.history.t[i], res_.history.area[i], res_.history.volume[i],
-                       res_.history.length[i], true});
+                       res_.history.length[i], true, res_.history.normal_velocity[i]});
     samples_ = static_cast<long>(res_.history.t.size());
     res_.snapshots = from.snapshots;
     res_.checkpoints = from.written;
   }
 
   std::optional<Outcome> sample() {
-    const std::optional<SampleValues> v = m_.sample(integ_.y());
+    std::optional<SampleValues> v = m_.sample(integ_.y());
     // Only finite samples enter the history, so no output ever holds a NaN.
     if (!v || !std::isfinite(v->area) || !std::isfinite(v->volume) || !std::isfinite(v->length))
       return Outcome::Diverged;
+    // The motion of the state: the solution's derivative, or at the start the right-hand side.
+    ydot_.resize(n_);
+    if (integ_.derivative(t_, ydot_.data()) || m_.rhs(integ_.y(), ydot_.data()))
+      v->normal_velocity = m_.normal_velocity(integ_.y(), ydot_.data());
+    else
+      v->normal_velocity = NAN;
     History& h = res_.history;
     h.t.push_back(t_), h.area.push_back(v->area), h.volume.push_back(v->volume);
     h.length.push_back(v->length), h.axial_length.push_back(v->axial_length);
     h.velocity.push_back(v->velocity), h.pressure_drop.push_back(v->pressure_drop);
+    h.normal_velocity.push_back(v->normal_velocity);
     files_->append(h);
     counted_.push_back(m_.counts_for_outcome());
     if (!counted_.back()) return std::nullopt;
-    detector_.add({t_, v->area, v->volume, v->length, true});
+    detector_.add({t_, v->area, v->volume, v->length, true, v->normal_velocity});
     return detector_.check();
   }
 
@@ -342,6 +399,7 @@ class DriverRun {
     cp.history = res_.history;
     cp.counted = counted_;
     cp.snapshots = res_.snapshots;
+    cp.jacobian_state = integ_.jacobian_state();
     write_checkpoint(control_.folder, cp);
     status("running");
     if (control_.kill_after_checkpoints > 0 && res_.checkpoints >= control_.kill_after_checkpoints)
@@ -357,9 +415,10 @@ class DriverRun {
     const History& h = res_.history;
     char line[200];
     std::snprintf(line, sizeof line,
-                  "%s: t = %.2f / %g, area change %+.2e, L = %.4f, %ld steps, %ld rhs, %d "
-                  "checkpoints, %.0f s",
+                  "%s: t = %.2f / %g, area change %+.2e, normal velocity %.1e, L = %.4f, %ld "
+                  "steps, %ld rhs, %d checkpoints, %.0f s",
                   how_.label.c_str(), t_, how_.t_end, h.area.empty() ? 0.0 : h.area.back() - 1.0,
+                  h.normal_velocity.empty() ? 0.0 : h.normal_velocity.back(),
                   h.length.empty() ? 0.0 : h.length.back(), total_steps(), total_rhs(),
                   res_.checkpoints, wall_before_ + seconds_since(start_));
     control_.progress(line);
@@ -394,6 +453,7 @@ class DriverRun {
   std::optional<LiveFiles> files_;
   DriverResult res_;
   std::vector<char> counted_;
+  std::vector<double> ydot_;
   std::optional<Outcome> outcome_;
   long samples_ = 0;
   Clock::time_point last_status_ = start_, last_report_ = start_;
@@ -429,6 +489,7 @@ Integration integration(const IntegrationDefaults& d, double t_end, double dt,
 
 void fill_from_driver(RunResult& r, DriverResult&& d) {
   r.outcome = d.outcome;
+  r.steady_residual = d.steady_residual;
   r.time = d.time;
   r.steps = d.steps;
   r.rhs_evaluations = d.rhs_evaluations;

@@ -10,8 +10,11 @@
 // state at a sample time, with the step it would have taken next) at the first sample after
 // every `restart_steps` internal steps. A restart depends only on the trajectory, never on
 // the wall clock, so a run resumed from the checkpoint written at a restart repeats the
-// uninterrupted run bit for bit (at the same thread count).
+// uninterrupted run bit for bit (at the same thread count). A restart keeps the model
+// Jacobian in use (CVODE would evaluate a new one at its first step); the checkpoint
+// stores the state it was evaluated at, and a resumed run evaluates it there again.
 
+#include <cmath>
 #include <filesystem>
 #include <functional>
 #include <optional>
@@ -25,8 +28,10 @@
 namespace capsule::common {
 
 /// One sample of a state: a row of history.csv. pressure_drop is NaN where there is no pore.
+/// normal_velocity (set by the driver): Dynamics::normal_velocity of the state's motion.
 struct SampleValues {
   double area, volume, length, axial_length, velocity, pressure_drop;
+  double normal_velocity = 0.0;
 };
 
 /// What a model hands the driver. The state is a flat vector of state_size() doubles.
@@ -42,6 +47,12 @@ class Dynamics {
   virtual bool jacobian(const double* y, double* jac) = 0;
   /// The sample of state y, or nullopt when it is not admissible (the run has diverged).
   virtual std::optional<SampleValues> sample(const double* y) = 0;
+  /// The shape residual of the steady criterion `shape`: the largest normal velocity of the
+  /// membrane nodes in the capsule's frame, max |(ydot_i - v_O) . n_i|, in V, where ydot is
+  /// the motion of state y: the integrator's derivative of its solution (the right-hand side
+  /// at the interpolated state would amplify the integration error along the stiff modes:
+  /// spikes of 1e-3 at a steady state, axisymmetric reference case).
+  virtual double normal_velocity(const double* y, const double* ydot) = 0;
   /// Whether the state of the last sample may count for the outcome (entrance: only once the
   /// capsule is inside the tube).
   virtual bool counts_for_outcome() const { return true; }
@@ -109,7 +120,8 @@ struct DriverResult {
   History history;
   std::vector<double> state;  // the final state (the last one reached, even if diverged)
   std::vector<Snapshot> snapshots;
-  std::string note;  // why the integrator gave up, if it did
+  std::string note;              // why the integrator gave up, if it did
+  double steady_residual = NAN;  // the steady criterion's value over the last window
 };
 
 /// Runs `m` from its initial state (or from checkpoint `from`) to its outcome. `scene_json`

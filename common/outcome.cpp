@@ -46,22 +46,28 @@ std::string_view outcome_name(Outcome o) {
   std::abort();
 }
 
+double OutcomeDetector::steady_residual() const {
+  if (samples_.empty()) return NAN;
+  const Sample& last = samples_.back();
+  const double t0 = last.t - c_.steady_window;
+  if (samples_.front().t > t0 + 1e-9 * c_.steady_window) return NAN;
+  double amin = last.area, amax = last.area, vmax = 0.0;
+  for (auto it = samples_.rbegin(); it != samples_.rend() && it->t >= t0 - 1e-9; ++it) {
+    amin = std::min(amin, it->area);
+    amax = std::max(amax, it->area);
+    vmax = std::max(vmax, std::isnan(it->normal_velocity) ? INFINITY : it->normal_velocity);
+  }
+  return c_.steady_criterion == SteadyCriterion::Area ? amax - amin : vmax;
+}
+
 std::optional<Outcome> OutcomeDetector::check() const {
   if (samples_.empty()) return std::nullopt;
   const Sample& last = samples_.back();
   if (!is_finite(last) || std::abs(last.volume - 1.0) > c_.volume_tol) return Outcome::Diverged;
   if (last.length > c_.max_length || last.area > c_.max_area) return Outcome::ContinuousElongation;
 
-  // Steady: the area range over the last steady_window, once the history covers it.
-  const double t0 = last.t - c_.steady_window;
-  if (last.t >= c_.steady_not_before + c_.steady_window && samples_.front().t <= t0) {
-    double amin = last.area, amax = last.area;
-    for (auto it = samples_.rbegin(); it != samples_.rend() && it->t >= t0; ++it) {
-      amin = std::min(amin, it->area);
-      amax = std::max(amax, it->area);
-    }
-    if (amax - amin < c_.steady_area_tol) return Outcome::Steady;
-  }
+  if (last.t >= c_.steady_not_before + c_.steady_window && steady_residual() < c_.steady_tol)
+    return Outcome::Steady;
 
   // Continuous elongation: the length rate stays above the threshold over two consecutive
   // windows and does not decay the way an approach to a steady length does.

@@ -10,10 +10,21 @@ namespace capsule::common {
 enum class Outcome { Steady, ContinuousElongation, Diverged, TimeLimit };
 std::string_view outcome_name(Outcome o);
 
+/// What "steady" looks at. Shape: the largest normal velocity of the membrane in the
+/// capsule's frame stays below the tolerance (in V) over the window; valid in shear too,
+/// where the material tank-treads but the shape does not move. Area: the paper's (section
+/// 2.3), the area range over the window relative to 4 pi a^2; weak where the whole
+/// deformation is small (a/R = 0.7, Ca = 0.01 stops with L_a 4 % short of its t = 30 value).
+enum class SteadyCriterion { Shape, Area };
+/// 3e-4 V: below it the axisymmetric cases of issue 10 are within 0.02 % of their t = 30
+/// state; 1e-4 is not reached where the BDF solution jitters at its tolerance (reference
+/// case, level 3: residual 1e-5 to 6e-4 between t = 12 and 30).
+inline constexpr double kShapeTolerance = 3e-4;
+inline constexpr double kPaperAreaTolerance = 5e-4;
+
 struct OutcomeCriteria {
-  /// steady: area varies by less than steady_area_tol (relative to the initial area
-  /// 4 pi a^2) over a time window steady_window (section 2.3: 5e-4 over tV/ell = 1).
-  double steady_area_tol = 5e-4;
+  SteadyCriterion steady_criterion = SteadyCriterion::Shape;
+  double steady_tol = kShapeTolerance;
   double steady_window = 1.0;
   /// Earliest time at which steadiness may be declared (lets a scene delay it, e.g.
   /// until the capsule has entered the pore).
@@ -36,10 +47,11 @@ struct OutcomeCriteria {
 
 struct Sample {
   double t;
-  double area;    // relative to the initial area
-  double volume;  // relative to the initial volume
-  double length;  // L in ell
-  bool finite;    // no NaN/Inf and no inverted element
+  double area;                   // relative to the initial area
+  double volume;                 // relative to the initial volume
+  double length;                 // L in ell
+  bool finite;                   // no NaN/Inf and no inverted element
+  double normal_velocity = 0.0;  // shape residual, in V
 };
 
 /// Feed samples in time order; `check` returns an outcome as soon as one holds.
@@ -50,6 +62,9 @@ class OutcomeDetector {
   std::optional<Outcome> check() const;
   const std::vector<Sample>& samples() const { return samples_; }
   const OutcomeCriteria& criteria() const { return c_; }
+  /// The steady criterion's value over the last window (largest normal velocity or area
+  /// range), or NaN before the history covers a window: the residual summary.json reports.
+  double steady_residual() const;
 
  private:
   OutcomeCriteria c_;

@@ -36,6 +36,9 @@ nlohmann::json summary(const RunResult& r) {
   if (s.law == LawKind::Skalak) j["skalak_c"] = s.skalak_c;
   j["mesh_level"] = s.mesh;
   j["outcome"] = std::string(outcome_name(r.outcome));
+  j["steady_criterion"] = name(s.steady_criterion);
+  j["steady_tolerance"] = steady_tolerance(s);
+  j["steady_residual"] = number(r.steady_residual);
   j["time"] = number(r.time);
   j["steps"] = r.steps;
   j["rhs_evaluations"] = r.rhs_evaluations;
@@ -57,6 +60,16 @@ nlohmann::json summary(const RunResult& r) {
   j["mesh"] = {{"capsule_nodes", r.capsule_nodes},
                {"capsule_elements", r.capsule_elements},
                {"wall_nodes", r.wall_nodes}};
+  if (r.folds)
+    j["folds"] = {
+        {"zone_z", intervals(r.folds->zone_z)},
+        {"cross_section_rms", number(r.folds->cross_section_rms)},
+        {"at_z", number(r.folds->at_z)},
+        {"note",
+         "the membrane is hoop-compressed in zone_z: without bending stiffness it buckles at the "
+         "mesh scale there (the reference paper's section 5), so the shape in this zone depends "
+         "on the mesh and the fold pattern need not be unique; `capsule study folds` measures "
+         "it over mesh levels"}};
   if (!r.note.empty()) j["note"] = r.note;
   j["version"] = CAPSULE_VERSION;
   return j;
@@ -107,12 +120,10 @@ void write_run(const RunResult& r, const std::filesystem::path& dir) {
                                            {"version", std::string(CAPSULE_VERSION)}};
   std::vector<H5Dataset> sets = r.shape;
   const History& h = r.history;
-  auto column = [&](const char* name, const std::vector<double>& v) {
-    sets.push_back({std::string("history/") + name, {v.size()}, finite_or_zero(v)});
-  };
-  column("t", h.t), column("area", h.area), column("volume", h.volume);
-  column("length", h.length), column("axial_length", h.axial_length);
-  column("velocity", h.velocity), column("extra_pressure_drop", h.pressure_drop);
+  for (std::size_t k = 0; k < History::names.size(); ++k) {
+    const std::vector<double>& v = *h.columns()[k];
+    sets.push_back({std::string("history/") + History::names[k], {v.size()}, finite_or_zero(v)});
+  }
   auto prof = [&](const char* name, const std::vector<double>& v) {
     sets.push_back({std::string("profile/") + name, {v.size()}, finite_or_zero(v)});
   };

@@ -3,7 +3,9 @@
 // files of DESIGN section 9.
 
 #include <array>
+#include <cmath>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -16,16 +18,39 @@ namespace capsule::common {
 
 struct History {
   std::vector<double> t, area, volume, length, axial_length, velocity, pressure_drop;
+  /// The shape residual: the largest normal velocity of the membrane in the capsule's frame,
+  /// over V (the steady criterion `shape`, DESIGN section 8).
+  std::vector<double> normal_velocity;
   /// Column names in history.csv, result.h5 and checkpoint.h5, in the order of columns().
-  static constexpr std::array<const char*, 7> names = {
-      "t", "area", "volume", "length", "axial_length", "velocity", "extra_pressure_drop"};
-  std::array<std::vector<double>*, 7> columns() {
-    return {&t, &area, &volume, &length, &axial_length, &velocity, &pressure_drop};
+  static constexpr std::array<const char*, 8> names = {"t",
+                                                       "area",
+                                                       "volume",
+                                                       "length",
+                                                       "axial_length",
+                                                       "velocity",
+                                                       "extra_pressure_drop",
+                                                       "normal_velocity"};
+  std::array<std::vector<double>*, 8> columns() {
+    return {&t,        &area,          &volume,         &length, &axial_length,
+            &velocity, &pressure_drop, &normal_velocity};
   }
-  std::array<const std::vector<double>*, 7> columns() const {
-    return {&t, &area, &volume, &length, &axial_length, &velocity, &pressure_drop};
+  std::array<const std::vector<double>*, 8> columns() const {
+    return {&t,        &area,          &volume,         &length, &axial_length,
+            &velocity, &pressure_drop, &normal_velocity};
   }
   void clear() { *this = History{}; }
+};
+
+/// 3D: where the plain membrane is hoop-compressed it buckles at the mesh scale (no bending
+/// stiffness): the folds found there, reported instead of passing the folded shape off as
+/// the (unique) steady one.
+struct FoldReport {
+  /// Compression zones at least an element edge wide, z from the centroid, in ell.
+  std::vector<Interval> zone_z;
+  /// RMS of the cross-section radius about its mean, at the middle of the widest zone (in
+  /// ell; NaN in shear and in the square pore, where the section is not a circle).
+  double cross_section_rms = NAN;
+  double at_z = NAN;
 };
 
 struct RunResult {
@@ -33,6 +58,9 @@ struct RunResult {
   ModelKind model = ModelKind::Axisym;  // the model that ran (never Auto)
   std::string model_reason;
   Outcome outcome = Outcome::TimeLimit;
+  /// The steady criterion's value over the last window (shape residual in V, or area
+  /// range): below steady_tolerance(scene) when the outcome is steady.
+  double steady_residual = NAN;
   double time = 0;
   long steps = 0;
   long rhs_evaluations = 0;
@@ -47,6 +75,7 @@ struct RunResult {
   std::string note;              // e.g. how tau2 was smoothed for compression zones
   /// Scene-specific metrics added to summary.json (e.g. taylor_deformation in shear).
   std::vector<std::pair<std::string, double>> extra_metrics;
+  std::optional<FoldReport> folds;
   /// 3D: the z = 0 cross-section (x, y), written as cross_section.csv.
   std::vector<std::array<double, 2>> cross_section;
   /// The model's final state vector (model-specific; axisym: the start of a continuation).

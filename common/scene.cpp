@@ -33,6 +33,8 @@ const Names<SceneKind> kScenes = {{SceneKind::Pore, "pore"},
                                   {SceneKind::Shear, "shear"},
                                   {SceneKind::Extension, "extension"}};
 const Names<LawKind> kLaws = {{LawKind::NeoHookean, "neo-hookean"}, {LawKind::Skalak, "skalak"}};
+const Names<SteadyCriterion> kSteady = {{SteadyCriterion::Shape, "shape"},
+                                        {SteadyCriterion::Area, "area"}};
 
 template <class E>
 std::string_view name_in(Names<E> names, E e) {
@@ -72,6 +74,9 @@ std::string_view name(SceneKind s) {
 std::string_view name(LawKind l) {
   return name_in(kLaws, l);
 }
+std::string_view name(SteadyCriterion c) {
+  return name_in(kSteady, c);
+}
 std::optional<ModelKind> parse_model(std::string_view text) {
   return parse_in(kModels, text);
 }
@@ -83,6 +88,10 @@ std::optional<SceneKind> parse_scene(std::string_view text) {
 }
 std::optional<LawKind> parse_law(std::string_view text) {
   return parse_in(kLaws, text);
+}
+
+std::optional<SteadyCriterion> parse_steady_criterion(std::string_view text) {
+  return parse_in(kSteady, text);
 }
 
 // In JSON (checkpoints) the enums are their names, as on the command line; an unknown name
@@ -116,10 +125,17 @@ void from_json(const nlohmann::json& j, SceneKind& e) {
 void from_json(const nlohmann::json& j, LawKind& e) {
   e = parsed_or_throw(parse_law(j.get<std::string>()), j);
 }
+void to_json(nlohmann::json& j, SteadyCriterion e) {
+  j = name(e);
+}
+void from_json(const nlohmann::json& j, SteadyCriterion& e) {
+  e = parsed_or_throw(parse_steady_criterion(j.get<std::string>()), j);
+}
 
 // The persisted fields (all but the output folder and --quiet), listed once for both ways.
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(Scene, model, pore, scene, law, skalak_c, size_ratio, ca, mesh,
-                                   t_end, dt, threads, entrance_b, steady_tol, wall_mesh)
+                                   t_end, dt, threads, entrance_b, steady_criterion, steady_tol,
+                                   wall_mesh)
 
 std::string scene_to_json(const Scene& s) {
   return nlohmann::json(s).dump();
@@ -131,6 +147,15 @@ std::optional<Scene> scene_from_json(const std::string& text) {
   } catch (const nlohmann::json::exception&) {
     return std::nullopt;
   }
+}
+
+double steady_tolerance(const Scene& s) {
+  if (s.steady_tol > 0.0) return s.steady_tol;
+  if (s.steady_criterion == SteadyCriterion::Area) return kPaperAreaTolerance;
+  // In the entrance scene the capsule moves over the discrete wall (lab frame), and the
+  // thinner the film the higher the floor of the residual: 5e-4 at a/R = 1.1, Ca = 0.05
+  // (level 3, t = 12-24, right-hand side residual before the flux removal).
+  return s.scene == SceneKind::Entrance ? 1e-3 : kShapeTolerance;
 }
 
 std::string ValidationError::message() const {
@@ -157,8 +182,9 @@ std::optional<ValidationError> validate(const Scene& s) {
         (std::isfinite(s.wall_mesh) && s.wall_mesh >= 0.03 && s.wall_mesh <= 0.5)))
     return E{"--wall-mesh", format_value(s.wall_mesh),
              "0 (by mesh level) or a number in [0.03, 0.5]"};
-  if (!in_open_closed(s.steady_tol, 0.0, 0.1))
-    return E{"--steady-tol", format_value(s.steady_tol), "a number in (0, 0.1]"};
+  if (!(s.steady_tol == 0.0 || in_open_closed(s.steady_tol, 0.0, 0.1)))
+    return E{"--steady-tol", format_value(s.steady_tol),
+             "0 (the criterion's default) or a number in (0, 0.1]"};
 
   // Combinations a model cannot run.
   const bool square = s.pore == PoreKind::Square;

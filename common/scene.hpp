@@ -9,6 +9,7 @@
 #include <nlohmann/json_fwd.hpp>
 
 #include "common/constitutive.hpp"
+#include "common/outcome.hpp"
 
 namespace capsule::common {
 
@@ -18,23 +19,27 @@ enum class ModelKind { Axisym, ThreeD, Auto };
 enum class PoreKind { Circle, Square };
 enum class SceneKind { Pore, Entrance, Shear, Extension };
 
-std::string_view name(ModelKind m);  // axisym | 3d | auto
-std::string_view name(PoreKind p);   // circle | square
-std::string_view name(SceneKind s);  // pore | entrance | shear | extension
-std::string_view name(LawKind l);    // neo-hookean | skalak
+std::string_view name(ModelKind m);        // axisym | 3d | auto
+std::string_view name(PoreKind p);         // circle | square
+std::string_view name(SceneKind s);        // pore | entrance | shear | extension
+std::string_view name(LawKind l);          // neo-hookean | skalak
+std::string_view name(SteadyCriterion c);  // shape | area
 std::optional<ModelKind> parse_model(std::string_view text);
 std::optional<PoreKind> parse_pore(std::string_view text);
 std::optional<SceneKind> parse_scene(std::string_view text);
 std::optional<LawKind> parse_law(std::string_view text);
+std::optional<SteadyCriterion> parse_steady_criterion(std::string_view text);
 // JSON as the names above; from_json throws on an unknown name.
 void to_json(nlohmann::json& j, ModelKind e);
 void to_json(nlohmann::json& j, PoreKind e);
 void to_json(nlohmann::json& j, SceneKind e);
 void to_json(nlohmann::json& j, LawKind e);
+void to_json(nlohmann::json& j, SteadyCriterion e);
 void from_json(const nlohmann::json& j, ModelKind& e);
 void from_json(const nlohmann::json& j, PoreKind& e);
 void from_json(const nlohmann::json& j, SceneKind& e);
 void from_json(const nlohmann::json& j, LawKind& e);
+void from_json(const nlohmann::json& j, SteadyCriterion& e);
 
 struct Scene {
   ModelKind model = ModelKind::Axisym;
@@ -48,12 +53,18 @@ struct Scene {
   double t_end = 40.0;      // in ell / V
   double dt = 0.0;          // > 0: fixed step; 0: adaptive
   int threads = 1;
-  double entrance_b = 2.0;   // hyperboloid r^2 = 1 + z^2 / b^2 (entrance scene)
-  double steady_tol = 5e-4;  // steady: area range over tV/ell = 1, relative (section 2.3)
-  double wall_mesh = 0.0;    // 3D wall mesh size over the central 4 ell; 0 = by level
+  double entrance_b = 2.0;  // hyperboloid r^2 = 1 + z^2 / b^2 (entrance scene)
+  /// Steady: the shape residual (largest normal velocity in the capsule's frame, over V)
+  /// or the paper's area range (section 2.3) below steady_tol over tV/ell = 1.
+  SteadyCriterion steady_criterion = SteadyCriterion::Shape;
+  double steady_tol = 0.0;  // 0: the criterion's default (steady_tolerance)
+  double wall_mesh = 0.0;   // 3D wall mesh size over the central 4 ell; 0 = by level
   bool quiet = false;
   std::string out;  // output folder
 };
+
+/// The steady tolerance of a scene: steady_tol, or the criterion's default where it is 0.
+double steady_tolerance(const Scene& s);
 
 /// What is wrong with a parameter: one line "name: value is not allowed; allowed: ...".
 struct ValidationError {

@@ -38,9 +38,13 @@ const std::vector<SceneField>& scene_fields() {
       {"threads", "--threads", ValueKind::Integer, "1", "OpenMP threads (3D), 1..256"},
       {"entrance_b", "--entrance-b", ValueKind::Number, "2",
        "entrance hyperboloid r^2 = 1 + z^2 / b^2, b in (0.2, 20]"},
-      {"steady_tol", "--steady-tol", ValueKind::Number, "5e-4",
-       "steady when the area varies by less than this fraction of 4 pi a^2 over tV/ell = 1, "
-       "in (0, 0.1]"},
+      {"steady_criterion", "--steady-criterion", ValueKind::Name, "shape",
+       "shape (the largest normal velocity of the membrane in the capsule's frame, over V, "
+       "below --steady-tol for tV/ell = 1) | area (the paper's: the area range over tV/ell = 1 "
+       "below --steady-tol times 4 pi a^2)"},
+      {"steady_tol", "--steady-tol", ValueKind::Number, "0",
+       "steady tolerance in (0, 0.1]; 0 = the criterion's default (shape 3e-4, 1e-3 in the "
+       "entrance scene; area 5e-4)"},
       {"wall_mesh", "--wall-mesh", ValueKind::Number, "0",
        "3D wall element size over the central 4 ell in ell (ends 1.6x), in [0.03, 0.5]; "
        "0 = by --mesh (0.35, 0.2, 0.14, 0.1, 0.07)"},
@@ -85,7 +89,10 @@ std::optional<common::ValidationError> to_scene(const RawScene& raw, common::Sce
   if (!scene) return E{"--scene", text("scene"), "pore, entrance, shear, extension"};
   const auto law = common::parse_law(text("law"));
   if (!law) return E{"--law", text("law"), "neo-hookean, skalak"};
+  const auto steady = common::parse_steady_criterion(text("steady_criterion"));
+  if (!steady) return E{"--steady-criterion", text("steady_criterion"), "shape, area"};
   s.model = *model, s.pore = *pore, s.scene = *scene, s.law = *law;
+  s.steady_criterion = *steady;
   s.quiet = raw.quiet;
   s.out = raw.out;
   std::map<std::string, std::string> typed;  // flag -> text, for unparsable numbers
@@ -196,6 +203,7 @@ std::vector<std::pair<std::string, std::string>> result_keys(const common::Scene
           {"--t-end", n(s.t_end)},
           {"--dt", n(s.dt)},
           {"--entrance-b", n(s.entrance_b)},
+          {"--steady-criterion", std::string(common::name(s.steady_criterion))},
           {"--steady-tol", n(s.steady_tol)},
           {"--wall-mesh", n(s.wall_mesh)}};
 }

@@ -188,6 +188,12 @@ class RunCommand final : public Subcommand {
         std::string(common::outcome_name(r.outcome)).c_str(), r.time, r.steps, r.rhs_evaluations,
         r.wall_seconds, r.metrics.length, r.metrics.axial_length, r.velocity, r.volume,
         out.string().c_str());
+    if (r.folds)
+      std::printf(
+          "folds: the membrane is hoop-compressed over %zu zone(s) (cross-section RMS %.4f ell "
+          "at z = %.3f): the shape there depends on the mesh and need not be unique (summary.json "
+          "\"folds\")\n",
+          r.folds->zone_z.size(), r.folds->cross_section_rms, r.folds->at_z);
     return 0;
   }
 

@@ -199,4 +199,23 @@ TEST(Scene, ParseInt) {
 }
 
 }  // namespace
+TEST(Scene, SteadyCriterionAndItsDefaultTolerance) {
+  common::Scene s;
+  EXPECT_EQ(s.steady_criterion, common::SteadyCriterion::Shape);
+  EXPECT_EQ(common::steady_tolerance(s), 3e-4);
+  s.scene = common::SceneKind::Entrance;  // floor 5e-4: the capsule moves over the wall
+  EXPECT_EQ(common::steady_tolerance(s), 1e-3);
+  s.steady_criterion = common::SteadyCriterion::Area;
+  EXPECT_EQ(common::steady_tolerance(s), 5e-4);  // the paper's, section 2.3
+  s.steady_tol = 2e-3;
+  EXPECT_EQ(common::steady_tolerance(s), 2e-3);
+  EXPECT_FALSE(common::validate(s).has_value());
+  s.steady_tol = -1e-3;
+  ASSERT_TRUE(common::validate(s).has_value());
+  EXPECT_EQ(common::validate(s)->parameter, "--steady-tol");
+  EXPECT_EQ(common::parse_steady_criterion("shape"), common::SteadyCriterion::Shape);
+  EXPECT_EQ(common::parse_steady_criterion("area"), common::SteadyCriterion::Area);
+  EXPECT_FALSE(common::parse_steady_criterion("Area").has_value());
+}
+
 }  // namespace capsule::common

@@ -160,3 +160,54 @@ TEST(AxisymExtension, SmallCaDeformationIsLinearInCa) {
   EXPECT_GT(d1, 0.0);
   EXPECT_NEAR(d1 / d2, 2.0, 0.05);
 }
+
+TEST(AxisymSteady, ShapeCriterionStopsWhereTheLongRunArrives) {
+  // Ca = 0.01, where the whole deformation is small: the paper's area criterion stopped
+  // a/R = 0.7 at t = 2.0 with L_a 4.1 % above its t = 30 value. The default (shape)
+  // criterion must give L, L_a, v within 0.1 % of the t = 30 run (data/long_runs.csv),
+  // with the residual it reports below its tolerance.
+  const CsvTable t = read_reference_table("long_runs.csv");
+  for (std::size_t i = 0; i < t.rows(); ++i) {
+    if (t.text("model", i) != "axisym") continue;
+    common::Scene s;
+    s.mesh = static_cast<int>(t.number("mesh", i));
+    s.size_ratio = t.number("size_ratio", i);
+    s.ca = t.number("ca", i);
+    s.quiet = true;
+    const common::RunResult r = axisym::run(s);
+    ASSERT_EQ(r.outcome, common::Outcome::Steady) << s.size_ratio;
+    EXPECT_LT(r.steady_residual, common::steady_tolerance(s));
+    EXPECT_NEAR(r.metrics.length / t.number("length", i), 1.0, 1e-3) << s.size_ratio;
+    EXPECT_NEAR(r.metrics.axial_length / t.number("axial_length", i), 1.0, 1e-3) << s.size_ratio;
+    EXPECT_NEAR(r.velocity / t.number("velocity", i), 1.0, 1e-3) << s.size_ratio;
+
+    // The paper's criterion, kept as an option, stops earlier and further off (a/R = 0.7:
+    // L_a +4.0 %; a/R = 0.9: +0.03 %).
+    s.steady_criterion = common::SteadyCriterion::Area;
+    const common::RunResult area = axisym::run(s);
+    ASSERT_EQ(area.outcome, common::Outcome::Steady);
+    EXPECT_LT(area.time, r.time);
+    const double la = t.number("axial_length", i);
+    EXPECT_LT(std::abs(r.metrics.axial_length / la - 1.0),
+              std::abs(area.metrics.axial_length / la - 1.0));
+    if (s.size_ratio < 0.8) EXPECT_GT(area.metrics.axial_length / la - 1.0, 0.01);
+  }
+}
+
+TEST(AxisymSteady, CoarseMeshConservesVolume) {
+  // Level 1 (16 elements) leaked 1.7 % of the volume by t = 20 before the model removed the
+  // net flux of its node velocities; a leaking capsule has no steady state.
+  common::Scene s;
+  s.mesh = 1;
+  s.t_end = 20.0;
+  s.steady_tol = 1e-9;  // run to t_end
+  s.quiet = true;
+  const common::RunResult r = axisym::run(s);
+  EXPECT_EQ(r.outcome, common::Outcome::TimeLimit);
+  EXPECT_NEAR(r.volume, 1.0, 1e-4);
+  common::Scene d = s;
+  d.steady_tol = 0.0;
+  const common::RunResult steady = axisym::run(d);
+  EXPECT_EQ(steady.outcome, common::Outcome::Steady);
+  EXPECT_NEAR(steady.metrics.length / r.metrics.length, 1.0, 1e-3);
+}

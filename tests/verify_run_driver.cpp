@@ -53,8 +53,10 @@ TEST(AxisymResume, KilledAndResumedRunEqualsUninterruptedRun) {
   EXPECT_FALSE(fs::exists(b / "summary.json"));
   // The killed run's live files: every sample up to the kill, and where it stood.
   const std::string history = slurp(b / "history.csv");
-  EXPECT_EQ(history.rfind("t,area,volume,length,axial_length,velocity,extra_pressure_drop\n", 0),
-            0u);
+  EXPECT_EQ(
+      history.rfind(
+          "t,area,volume,length,axial_length,velocity,extra_pressure_drop,normal_velocity\n", 0),
+      0u);
   EXPECT_GE(lines(history), 4);
   const nlohmann::json status = nlohmann::json::parse(slurp(b / "status.json"));
   EXPECT_EQ(status["state"], "running");

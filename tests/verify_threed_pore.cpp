@@ -97,3 +97,48 @@ TEST(ThreeDPore, SquarePoreCapsulesOfSection44) {
     EXPECT_NEAR(r.volume, 1.0, 1e-3) << a;
   }
 }
+
+TEST(ThreeDPore, SteadyWithoutCompressionEqualsTheLongRun) {
+  // a/R = 0.8, Ca = 0.02: no compression zone, so no folds; the default run must stop
+  // within 0.3 % of its t = 30 state (data/long_runs.csv; measured 0.07 % in L).
+  const CsvTable t = read_reference_table("long_runs.csv");
+  ASSERT_EQ(t.text("model", 0), "3d");
+  common::Scene s;
+  s.model = common::ModelKind::ThreeD;
+  s.mesh = static_cast<int>(t.number("mesh", 0));
+  s.size_ratio = t.number("size_ratio", 0);
+  s.ca = t.number("ca", 0);
+  s.threads = 2;
+  s.quiet = true;
+  const common::RunResult r = threed::run(s);
+  ASSERT_EQ(r.outcome, common::Outcome::Steady);
+  EXPECT_LT(r.steady_residual, common::steady_tolerance(s));
+  EXPECT_FALSE(r.folds.has_value());
+  EXPECT_NEAR(r.metrics.length / t.number("length", 0), 1.0, 3e-3);
+  EXPECT_NEAR(r.metrics.axial_length / t.number("axial_length", 0), 1.0, 3e-3);
+  EXPECT_NEAR(r.velocity / t.number("velocity", 0), 1.0, 3e-3);
+}
+
+TEST(ThreeDPore, FoldsAreReportedWhereThePlainMembraneIsCompressed) {
+  // a/R = 0.9, Ca = 0.01, level 2: the hoop-compressed band folds at the mesh scale and
+  // the fold pattern keeps changing (residual 1e-3 to 4e-2 up to t = 30): the run must not
+  // present it as steady, and must name the folded zone and its amplitude.
+  common::Scene s;
+  s.model = common::ModelKind::ThreeD;
+  s.mesh = 2;
+  s.size_ratio = 0.9;
+  s.ca = 0.01;
+  s.t_end = 4.0;
+  s.threads = 2;
+  s.quiet = true;
+  const common::RunResult r = threed::run(s);
+  EXPECT_EQ(r.outcome, common::Outcome::TimeLimit);
+  EXPECT_GT(r.steady_residual, common::steady_tolerance(s));
+  ASSERT_TRUE(r.folds.has_value());
+  ASSERT_FALSE(r.folds->zone_z.empty());
+  EXPECT_GT(r.folds->cross_section_rms, 0.003) << "folds of about 0.01 R, not round-off";
+  EXPECT_LT(r.folds->cross_section_rms, 0.1);
+  const std::string summary = common::summary_json(r);
+  EXPECT_NE(summary.find("\"folds\""), std::string::npos);
+  EXPECT_NE(summary.find("need not be unique"), std::string::npos);
+}

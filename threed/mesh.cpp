@@ -69,4 +69,21 @@ double surface_area(const SurfaceMesh& m) {
   return a;
 }
 
+Points node_normals(const SurfaceMesh& m, const Points& x) {
+  static const std::array<P2Basis, 6> at_nodes = [] {
+    std::array<P2Basis, 6> b;
+    for (int k = 0; k < 6; ++k) b[k] = p2_basis(kP2Nodes[k][0], kP2Nodes[k][1]);
+    return b;
+  }();
+  Points n = Points::Zero(x.rows(), 3);
+  for (const auto& e : m.tri)
+    for (int k = 0; k < 6; ++k) {
+      const P2Tangents g =
+          p2_tangents(at_nodes[k], [&](int i) -> Eigen::Vector3d { return x.row(e[i]); });
+      n.row(e[k]) += g.g1.cross(g.g2).normalized().transpose();
+    }
+  n.rowwise().normalize();
+  return n;
+}
+
 }  // namespace capsule::threed

@@ -77,6 +77,10 @@ void for_each_surface_point(const SurfaceMesh& m, const Points& x, int degree, F
 double enclosed_volume(const SurfaceMesh& m);
 double surface_area(const SurfaceMesh& m);
 
+/// Unit outward normals at the nodes of the P2 surface x: the mean of the element normals
+/// at the node (the surface is only C0 across element edges).
+Points node_normals(const SurfaceMesh& m, const Points& x);
+
 }  // namespace capsule::threed
 
 #include "common/quadrature.hpp"

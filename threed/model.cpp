@@ -116,9 +116,10 @@ double memory_estimate(const ModelOptions& o) {
   const double n = 3.0 * (10.0 * std::pow(4.0, o.level + 1) + 2.0);  // P2 nodes x 3
   const double w = o.scene == SceneKind::Pore ? 3.0 * pore_wall(o.wall).nodes() : 0.0;
   // The factored wall self-block (its assembly copy is gone before the first Jacobian), and
-  // about five n x n matrices alive at once in the Jacobian set-up. Calibrated: level 3
-  // (n = 7686, 3825 wall nodes) estimates 3.41 GB, measured 3.39 GB maximum resident size.
-  return 8.0 * (w * w + 5.0 * n * n);
+  // about five n x n matrices alive at once in the Jacobian set-up (calibrated: level 3,
+  // n = 7686 and 3825 wall nodes, estimated 3.41 GB, measured 3.39 GB maximum resident
+  // size), plus the driver's copy of the Jacobian in use, kept across restarts.
+  return 8.0 * (w * w + 6.0 * n * n);
 }
 
 Eigen::MatrixXd Model::jacobian(const Points& x) const {

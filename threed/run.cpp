@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <numbers>
+#include <optional>
 
 #include "common/io.hpp"
 #include "threed/cuts.hpp"
@@ -37,10 +38,10 @@ ModelOptions model_options(const common::Scene& s) {
 
 int default_restart_steps(int mesh_level) {
   // About a minute of wall time per segment: a BDF step costs about 0.05 s at level 1,
-  // 0.2-0.4 s at level 2 and 4.5-8 s at level 3 (2 or 1 threads). A restart also costs a
-  // new Jacobian and its LU (15 s at level 3) and a BDF order ramp: the price of exact
-  // resumption, small at level 2 (160 steps instead of 157 for the reference case).
-  static const int steps[] = {0, 200, 60, 10, 2, 1};
+  // 0.2-0.4 s at level 2 and 1-2 s at level 3 (2 or 1 threads). A restart keeps the
+  // Jacobian (11 s at level 3) but costs a new LU (4.4 s) and a BDF order ramp: the price
+  // of exact resumption.
+  static const int steps[] = {0, 200, 60, 40, 2, 1};
   return steps[std::clamp(mesh_level, 1, 5)];
 }
 
@@ -105,6 +106,15 @@ class ThreeDDynamics final : public common::Dynamics {
                                 pore_ ? m_.last_centroid_velocity() : 0.0,
                                 pore_ ? m_.last_pressure_drop() : 0.0};
   }
+  // The pore moves in the capsule's frame; unbounded scenes in the lab, where the frame is
+  // the centroid velocity of the motion itself.
+  double normal_velocity(const double* y, const double* ydot) override {
+    SurfaceMesh m = m_.mesh();
+    m.x = positions(y);
+    Points v = positions(ydot);
+    if (!pore_) v.rowwise() -= centroid_velocity(m, m.x, v).transpose();
+    return v.cwiseProduct(node_normals(m, m.x)).rowwise().sum().cwiseAbs().maxCoeff();
+  }
   long rhs_evaluations() const override { return m_.rhs_evaluations(); }
 
  private:
@@ -153,6 +163,37 @@ std::vector<std::pair<std::string, double>> shear_metrics(const SurfaceMesh& m, 
   return {{"taylor_deformation", (l1 - l2) / (l1 + l2)}, {"inclination", angle / pi}};
 }
 
+// The compression zones of the final shape wide enough to hold a fold (an element edge:
+// half the folds' wavelength) and, in the circular pore, the fold amplitude across the widest one
+// (the section there is a circle but for the folds; an inner loop, where the cut also meets
+// a rear dimple, is left out).
+std::optional<common::FoldReport> folds(const Model& model, const SurfaceMesh& m, const Points& x,
+                                        const common::ProfileMetrics& pm, double zc) {
+  const double edge = std::sqrt(surface_area(m) / m.elements() * 4.0 / std::sqrt(3.0));
+  common::FoldReport f;
+  for (const common::Interval& z : pm.compression_z)
+    if (z.hi - z.lo >= edge) f.zone_z.push_back(z);
+  if (f.zone_z.empty()) return std::nullopt;
+  const auto widest = std::max_element(f.zone_z.begin(), f.zone_z.end(),
+                                       [](const common::Interval& a, const common::Interval& b) {
+                                         return a.hi - a.lo < b.hi - b.lo;
+                                       });
+  const SceneKind scene = model.options().scene;
+  const bool circle = scene == SceneKind::Extension ||
+                      (scene == SceneKind::Pore && model.options().wall.shape == PoreShape::Circle);
+  if (!circle) return f;
+  f.at_z = 0.5 * (widest->lo + widest->hi);
+  std::vector<double> r;
+  for (const auto& p : cross_section(m, x, zc + f.at_z)) r.push_back(std::hypot(p[0], p[1]));
+  if (r.size() < 8) return f;
+  const double outer = 0.5 * *std::max_element(r.begin(), r.end());
+  double sum = 0.0, sum2 = 0.0, n = 0.0;
+  for (double ri : r)
+    if (ri >= outer) sum += ri, sum2 += ri * ri, n += 1.0;
+  f.cross_section_rms = std::sqrt(std::max(0.0, sum2 / n - (sum / n) * (sum / n)));
+  return f;
+}
+
 // Profile, metrics and cross-section of the final shape of a run that did not diverge.
 void final_shape(const Model& model, const Points& x, common::RunResult& res) {
   SurfaceMesh m = model.mesh();
@@ -166,6 +207,7 @@ void final_shape(const Model& model, const Points& x, common::RunResult& res) {
   res.metrics = common::profile_metrics(res.profile, window);
   res.note = "compression zones from tau2 averaged over 12 profile points (about two elements)";
   res.cross_section = cross_section(m, x, zc);
+  res.folds = folds(model, m, x, res.metrics, zc);
   res.velocity = res.history.velocity.back();
   // No pore, no extra pressure drop: null in summary.json, not 0.
   const bool pore = model.options().scene == SceneKind::Pore;
@@ -202,7 +244,8 @@ common::RunResult run(const common::Scene& s, const RunControl& control,
   Model model(model_options(s));
   ThreeDDynamics dyn(model);
   common::RunControl c = control;
-  c.criteria.steady_area_tol = s.steady_tol;
+  c.criteria.steady_criterion = s.steady_criterion;
+  c.criteria.steady_tol = common::steady_tolerance(s);
   if (c.criteria.max_length > 1e8) c.criteria.max_length = 12.0;
   if (c.snapshot_interval <= 0.0) c.snapshot_interval = 1.0;
   if (s.quiet) c.progress = nullptr;
