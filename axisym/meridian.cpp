@@ -13,49 +13,52 @@ namespace capsule::axisym {
 
 using std::numbers::pi;
 
+namespace {
+
+// The spline basis functions (the splines of node data e_j, even for z and odd for r) at
+// the points of a Gauss rule on every element: f(row, j, even, odd, element, point).
+template <class F>
+void for_each_basis_value(const AxisSpline& spline, int n, double h, const common::Rule1D& g, F f) {
+  for (int j = 0; j <= n; ++j) {
+    Eigen::VectorXd e = Eigen::VectorXd::Zero(n + 1);
+    e[j] = 1.0;
+    const Eigen::VectorXd me = spline.second_derivatives(e, Parity::Even);
+    const Eigen::VectorXd mo = spline.second_derivatives(e, Parity::Odd);
+    for (int el = 0; el < n; ++el)
+      for (int k = 0; k < g.size(); ++k)
+        f(el * g.size() + k, j, spline_eval(e[el], e[el + 1], me[el], me[el + 1], h, g.x[k]),
+          spline_eval(e[el], e[el + 1], mo[el], mo[el + 1], h, g.x[k]), el, k);
+  }
+}
+
+}  // namespace
+
 Meridian::Meridian(int n, double a)
     : n_(n), a_(a), h_(pi * a / n), spline_(n, pi * a / n), r0_(n + 1), z_(n + 1), r_(n + 1) {
   for (int i = 0; i <= n; ++i) r0_[i] = (i == 0 || i == n) ? 0.0 : a * std::sin(i * pi / n);
   for (auto* v : {&lambda1, &lambda2, &tau1, &tau2, &kappa1, &kappa2, &qz, &qr}) v->resize(n + 1);
-  // Spline basis functions at the Gauss points: the spline of node data e_j.
+  // Spline basis functions at the Gauss points of the energy and mass matrices.
   const common::Rule1D& g = common::gauss_legendre(kGauss);
   const int ng = n * kGauss;
   val_even_.resize(ng, n + 1), der_even_.resize(ng, n + 1);
   val_odd_.resize(ng, n + 1), der_odd_.resize(ng, n + 1);
   gauss_w_.resize(ng), gauss_r0_.resize(ng);
-  for (int j = 0; j <= n; ++j) {
-    Eigen::VectorXd e = Eigen::VectorXd::Zero(n + 1);
-    e[j] = 1.0;
-    const Eigen::VectorXd me = spline_.second_derivatives(e, Parity::Even);
-    const Eigen::VectorXd mo = spline_.second_derivatives(e, Parity::Odd);
-    for (int el = 0; el < n; ++el)
-      for (int k = 0; k < kGauss; ++k) {
-        const int row = el * kGauss + k;
-        const SplineValue ve = spline_eval(e[el], e[el + 1], me[el], me[el + 1], h_, g.x[k]);
-        const SplineValue vo = spline_eval(e[el], e[el + 1], mo[el], mo[el + 1], h_, g.x[k]);
-        val_even_(row, j) = ve.y, der_even_(row, j) = ve.dy;
-        val_odd_(row, j) = vo.y, der_odd_(row, j) = vo.dy;
-        gauss_w_[row] = h_ * g.w[k];
-        gauss_r0_[row] = a * std::sin((el + g.x[k]) * h_ / a);
-      }
-  }
+  for_each_basis_value(spline_, n, h_, g,
+                       [&](int row, int j, SplineValue ve, SplineValue vo, int el, int k) {
+                         val_even_(row, j) = ve.y, der_even_(row, j) = ve.dy;
+                         val_odd_(row, j) = vo.y, der_odd_(row, j) = vo.dy;
+                         gauss_w_[row] = h_ * g.w[k];
+                         gauss_r0_[row] = a * std::sin((el + g.x[k]) * h_ / a);
+                       });
   // The same for the volume's 6-point rule (integrate): r and dz/dS at its points.
   const common::Rule1D& g6 = common::gauss_legendre(6);
   const int n6 = n * g6.size();
   vol_r_.resize(n6, n + 1), vol_dz_.resize(n6, n + 1), vol_w_.resize(n6);
-  for (int j = 0; j <= n; ++j) {
-    Eigen::VectorXd e = Eigen::VectorXd::Zero(n + 1);
-    e[j] = 1.0;
-    const Eigen::VectorXd me = spline_.second_derivatives(e, Parity::Even);
-    const Eigen::VectorXd mo = spline_.second_derivatives(e, Parity::Odd);
-    for (int el = 0; el < n; ++el)
-      for (int k = 0; k < g6.size(); ++k) {
-        const int row = el * g6.size() + k;
-        vol_dz_(row, j) = spline_eval(e[el], e[el + 1], me[el], me[el + 1], h_, g6.x[k]).dy;
-        vol_r_(row, j) = spline_eval(e[el], e[el + 1], mo[el], mo[el + 1], h_, g6.x[k]).y;
-        vol_w_[row] = h_ * g6.w[k];
-      }
-  }
+  for_each_basis_value(spline_, n, h_, g6,
+                       [&](int row, int j, SplineValue ve, SplineValue vo, int, int k) {
+                         vol_dz_(row, j) = ve.dy, vol_r_(row, j) = vo.y;
+                         vol_w_[row] = h_ * g6.w[k];
+                       });
 }
 
 Eigen::VectorXd Meridian::volume_gradient() const {
