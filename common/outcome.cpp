@@ -26,10 +26,6 @@ const Sample& nearest(const std::vector<Sample>& v, double t) {
   return (t - prev->t <= it->t - t) ? *prev : *it;
 }
 
-double rate(const Sample& a, const Sample& b) {
-  return b.t > a.t ? (b.length - a.length) / (b.t - a.t) : 0.0;
-}
-
 }  // namespace
 
 std::string_view outcome_name(Outcome o) {
@@ -38,6 +34,8 @@ std::string_view outcome_name(Outcome o) {
       return "steady";
     case Outcome::ContinuousElongation:
       return "continuous_elongation";
+    case Outcome::ContinuousDeformation:
+      return "continuous_deformation";
     case Outcome::Diverged:
       return "diverged";
     case Outcome::TimeLimit:
@@ -60,6 +58,23 @@ double OutcomeDetector::steady_residual() const {
   return c_.steady_criterion == SteadyCriterion::Area ? amax - amin : vmax;
 }
 
+bool OutcomeDetector::grows_steadily(double Sample::*value, double min_rate) const {
+  const Sample& last = samples_.back();
+  const double w = c_.elongation_window;
+  if (samples_.front().t > last.t - 2.0 * w) return false;
+  const Sample& s0 = nearest(samples_, last.t - 2.0 * w);
+  const Sample& s1 = nearest(samples_, last.t - w);
+  auto rate = [&](const Sample& a, const Sample& b) {
+    return b.t > a.t ? (b.*value - a.*value) / (b.t - a.t) : 0.0;
+  };
+  const double early = rate(s0, s1), late = rate(s1, last);
+  // It must also grow at every sample of both windows: a transient that first shortens the
+  // capsule (pre-deformed start) then recovers is not an elongation.
+  for (auto it = samples_.rbegin(); it + 1 != samples_.rend() && it->t > s0.t; ++it)
+    if ((*it).*value < (*(it + 1)).*value - 1e-9 * std::abs((*it).*value)) return false;
+  return early > min_rate && late > min_rate && late >= c_.elongation_persistence * early;
+}
+
 std::optional<Outcome> OutcomeDetector::check() const {
   if (samples_.empty()) return std::nullopt;
   const Sample& last = samples_.back();
@@ -69,23 +84,11 @@ std::optional<Outcome> OutcomeDetector::check() const {
   if (last.t >= c_.steady_not_before + c_.steady_window && steady_residual() < c_.steady_tol)
     return Outcome::Steady;
 
-  // Continuous elongation: the length rate stays above the threshold over two consecutive
-  // windows and does not decay the way an approach to a steady length does.
-  const double w = c_.elongation_window;
-  if (samples_.front().t <= last.t - 2.0 * w) {
-    const Sample& s0 = nearest(samples_, last.t - 2.0 * w);
-    const Sample& s1 = nearest(samples_, last.t - w);
-    const double early = rate(s0, s1);
-    const double late = rate(s1, last);
-    // The length must also grow at every sample of both windows: a transient that first
-    // shortens the capsule (pre-deformed start) then recovers is not an elongation.
-    bool monotonic = true;
-    for (auto it = samples_.rbegin(); it + 1 != samples_.rend() && it->t > s0.t; ++it)
-      monotonic = monotonic && it->length >= (it + 1)->length - 1e-9 * std::abs(it->length);
-    if (monotonic && early > c_.elongation_rate && late > c_.elongation_rate &&
-        late >= c_.elongation_persistence * early)
-      return Outcome::ContinuousElongation;
-  }
+  // Continuous elongation (length) or deformation (area): the growth rate stays above the
+  // threshold over two consecutive windows and does not decay the way an approach to a
+  // steady state does.
+  if (grows_steadily(&Sample::length, c_.elongation_rate)) return Outcome::ContinuousElongation;
+  if (grows_steadily(&Sample::area, c_.deformation_rate)) return Outcome::ContinuousDeformation;
   return std::nullopt;
 }
 

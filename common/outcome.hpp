@@ -7,7 +7,7 @@
 
 namespace capsule::common {
 
-enum class Outcome { Steady, ContinuousElongation, Diverged, TimeLimit };
+enum class Outcome { Steady, ContinuousElongation, ContinuousDeformation, Diverged, TimeLimit };
 std::string_view outcome_name(Outcome o);
 
 /// What "steady" looks at. Shape: the largest normal velocity of the membrane in the
@@ -38,6 +38,11 @@ struct OutcomeCriteria {
   /// either bounds the deformation of every steady shape of a search (camax).
   double elongation_window = 3.0;
   double elongation_rate = 0.01;
+  /// continuous deformation: the same test on the area (relative, per unit time), for a
+  /// capsule whose rear caves in while it shortens (axisymmetric level 2, a/R = 1.1,
+  /// Ca = 0.1125: L falls from 4.16 at t = 6 while the area grows from 1.49 to 1.66 at
+  /// t = 11, where the integrator stalls on convergence failures).
+  double deformation_rate = 0.01;
   double elongation_persistence = 0.8;
   double max_length = 1e9;
   double max_area = 1e9;
@@ -61,6 +66,8 @@ class OutcomeDetector {
   void add(const Sample& s) { samples_.push_back(s); }
   std::optional<Outcome> check() const;
   const std::vector<Sample>& samples() const { return samples_; }
+  /// The two-window growth test of the elongation criterion on one sampled value.
+  bool grows_steadily(double Sample::*value, double min_rate) const;
   const OutcomeCriteria& criteria() const { return c_; }
   /// The steady criterion's value over the last window (largest normal velocity or area
   /// range), or NaN before the history covers a window: the residual summary.json reports.

@@ -46,6 +46,7 @@ Detection run(
 TEST(Outcome, Names) {
   EXPECT_EQ(outcome_name(Outcome::Steady), "steady");
   EXPECT_EQ(outcome_name(Outcome::ContinuousElongation), "continuous_elongation");
+  EXPECT_EQ(outcome_name(Outcome::ContinuousDeformation), "continuous_deformation");
   EXPECT_EQ(outcome_name(Outcome::Diverged), "diverged");
   EXPECT_EQ(outcome_name(Outcome::TimeLimit), "time_limit");
 }
@@ -113,7 +114,7 @@ TEST(Outcome, LinearGrowthIsContinuousElongation) {
 
 TEST(Outcome, LinearGrowthIsNeverSteady) {
   OutcomeCriteria no_elongation = paper_area();
-  no_elongation.elongation_rate = 1e9;
+  no_elongation.elongation_rate = no_elongation.deformation_rate = 1e9;
   const Detection d = run([](double t) { return 2.0 + 0.05 * t; },
                           [](double t) { return 1.0 + 0.01 * t; }, no_elongation);
   EXPECT_FALSE(d.outcome.has_value());
@@ -218,6 +219,21 @@ TEST(Outcome, SteadyResidualIsTheWindowMaximum) {
   EXPECT_DOUBLE_EQ(d.steady_residual(), 3e-4);
   d.add({1.5, 1.0, 1.0, 2.0, true, 4e-5});
   EXPECT_DOUBLE_EQ(d.steady_residual(), 2e-4);  // window [0.5, 1.5]
+}
+
+TEST(Outcome, AreaGrowingWhileTheCapsuleShortensIsContinuousDeformation) {
+  // The rear caves in: L falls, the area grows at 0.02 per unit time without slowing down.
+  const Detection d =
+      run([](double t) { return 4.0 - 0.01 * t; }, [](double t) { return 1.2 + 0.02 * t; },
+          OutcomeCriteria{}, 0.05, 60.0, [](double) { return 1e-2; });
+  ASSERT_TRUE(d.outcome.has_value());
+  EXPECT_EQ(*d.outcome, Outcome::ContinuousDeformation);
+  EXPECT_NEAR(d.t, 2 * OutcomeCriteria{}.elongation_window, 1e-9);
+  // An area that settles (time constant 2) is not.
+  const Detection settling =
+      run([](double) { return 3.0; }, [](double t) { return 1.3 - 0.2 * std::exp(-t / 2); },
+          OutcomeCriteria{}, 0.05, 30.0, [](double) { return 1e-2; });
+  EXPECT_FALSE(settling.outcome.has_value());
 }
 
 }  // namespace
