@@ -46,7 +46,7 @@ TEST(AxisymRefinement, ReferenceCaseConverges) {
     std::printf("  from level %d: L %.2f  v %.2f  tau1_max %.2f\n", i + min_level, order(length, i),
                 order(velocity, i), order(tau1, i));
   // Cubic-spline curvature and linear load interpolation: second order, asserted on the
-  // finest three levels with margin (README: L 2.13, v 2.68, tau1_max 1.95). tau1_max is
+  // finest three levels with margin (README: L 2.61, v 2.68, tau1_max 2.05). tau1_max is
   // a maximum over nodes, so its order reaches 2 only once the peak is resolved (1.37
   // from levels 2, 3, 4).
   EXPECT_GT(order(length, n - 3), 1.5);
