@@ -26,6 +26,18 @@ using capsule::testing::read_reference_table;
 
 namespace {
 
+// A quiet 3D pore run of a/ell = a at capillary number ca on two threads.
+common::Scene threed_pore(double a, double ca, int mesh) {
+  common::Scene s;
+  s.model = common::ModelKind::ThreeD;
+  s.size_ratio = a;
+  s.ca = ca;
+  s.mesh = mesh;
+  s.threads = 2;
+  s.quiet = true;
+  return s;
+}
+
 struct Instant {
   double centroid, pressure_drop;
 };
@@ -82,14 +94,8 @@ TEST(ThreeDPore, SquarePoreCapsulesOfSection44) {
   const CsvTable t = read_reference_table("section44_capsules.csv");
   for (std::size_t i = 0; i < t.rows(); ++i) {
     const double a = t.number("size_ratio", i), ca = t.number("ca", i);
-    common::Scene s;
-    s.model = common::ModelKind::ThreeD;
+    common::Scene s = threed_pore(a, ca, 2);
     s.pore = common::PoreKind::Square;
-    s.size_ratio = a;
-    s.ca = ca;
-    s.mesh = 2;
-    s.threads = 2;
-    s.quiet = true;
     const common::RunResult r = threed::run(s);
     ASSERT_EQ(r.outcome, common::Outcome::Steady) << a;
     EXPECT_NEAR(r.metrics.length / t.number("length", i), 1.0, 0.03) << a;
@@ -103,13 +109,8 @@ TEST(ThreeDPore, SteadyWithoutCompressionEqualsTheLongRun) {
   // within 0.3 % of its t = 30 state (data/long_runs.csv; measured 0.07 % in L).
   const CsvTable t = read_reference_table("long_runs.csv");
   ASSERT_EQ(t.text("model", 0), "3d");
-  common::Scene s;
-  s.model = common::ModelKind::ThreeD;
-  s.mesh = static_cast<int>(t.number("mesh", 0));
-  s.size_ratio = t.number("size_ratio", 0);
-  s.ca = t.number("ca", 0);
-  s.threads = 2;
-  s.quiet = true;
+  const common::Scene s = threed_pore(t.number("size_ratio", 0), t.number("ca", 0),
+                                      static_cast<int>(t.number("mesh", 0)));
   const common::RunResult r = threed::run(s);
   ASSERT_EQ(r.outcome, common::Outcome::Steady);
   EXPECT_LT(r.steady_residual, common::steady_tolerance(s));
@@ -123,14 +124,8 @@ TEST(ThreeDPore, FoldsAreReportedWhereThePlainMembraneIsCompressed) {
   // a/R = 0.9, Ca = 0.01, level 2: the hoop-compressed band folds at the mesh scale and
   // the fold pattern keeps changing (residual 1e-3 to 4e-2 up to t = 30): the run must not
   // present it as steady, and must name the folded zone and its amplitude.
-  common::Scene s;
-  s.model = common::ModelKind::ThreeD;
-  s.mesh = 2;
-  s.size_ratio = 0.9;
-  s.ca = 0.01;
+  common::Scene s = threed_pore(0.9, 0.01, 2);
   s.t_end = 4.0;
-  s.threads = 2;
-  s.quiet = true;
   const common::RunResult r = threed::run(s);
   EXPECT_EQ(r.outcome, common::Outcome::TimeLimit);
   EXPECT_GT(r.steady_residual, common::steady_tolerance(s));
