@@ -5,6 +5,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "common/steady_solve.hpp"
+
 namespace capsule::axisym {
 
 using std::numbers::pi;
@@ -134,6 +136,22 @@ class AxisymDynamics final : public common::Dynamics {
     return m_.options().scene != SceneKind::Entrance || m_.meridian().z().back() > 1.0;
   }
   long rhs_evaluations() const override { return m_.rhs_evaluations(); }
+  // The steady solve of the pore scene: the volume relaxed to the initial one along its
+  // gradient, the centroid to z = 0 by a uniform axial translation.
+  bool steady_drift(const double* y, double* drift) override {
+    if (m_.options().scene != SceneKind::Pore) return false;
+    m_.unpack(y);
+    if (!state_valid(m_)) return false;
+    const Meridian& mer = m_.meridian();
+    const Eigen::VectorXd g = mer.volume_gradient();  // node components (z_k, r_k)
+    const double v0 = m_.initial_volume();
+    const double along = -(mer.volume() / v0 - 1.0) * v0 / g.squaredNorm(), zc = mer.centroid_z();
+    for (int j = 0; j < m_.state_size(); ++j) {
+      const int c = j == 0 ? 0 : j + 1;  // state index -> node component (r_0, r_n left out)
+      drift[j] = along * g[c] - (c % 2 == 0 ? zc : 0.0);
+    }
+    return true;
+  }
   const Velocities& last_velocities() const { return last_; }
 
  private:
@@ -183,9 +201,9 @@ common::RunResult run(const common::Scene& s, const RunControl& control,
   res.capsule_nodes = model.meridian().nodes();
   res.capsule_elements = model.meridian().elements();
   res.wall_nodes = model.boundary().size();
-  common::DriverResult d =
-      common::drive(dyn, common::integration(integration_defaults(s.mesh), s.t_end, s.dt, control),
-                    c, common::scene_to_json(s), from);
+  common::DriverResult d = common::drive_scene(
+      dyn, common::integration(integration_defaults(s.mesh), s.t_end, s.dt, control), c, s, from,
+      res.steady_solve);
   common::fill_from_driver(res, std::move(d));
   // On divergence the last finite shape stays out of the outputs.
   if (res.outcome != common::Outcome::Diverged) final_shape(model, dyn.last_velocities(), res);

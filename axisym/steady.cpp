@@ -152,6 +152,7 @@ SteadyPoint describe(Problem& p, const Eigen::VectorXd& u, int iterations) {
     s.residual = std::max(s.residual, std::abs(p.ydot[i] + u[p.n] * p.grad_zc[i]));
   s.volume_rate = 0.0;
   for (int i = 0; i < p.n; ++i) s.volume_rate += p.grad_v[i] * p.ydot[i];
+  s.state.assign(u.data(), u.data() + p.n);
   return s;
 }
 

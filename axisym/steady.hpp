@@ -29,6 +29,7 @@ struct SteadyPoint {
   double residual = 0;     // max |dy/dt + l1 e_z|: the shape's rate of change
   double volume_rate = 0;  // (dV/dt) / V_0 of the unconstrained model at this shape
   int newton_iterations = 0;
+  std::vector<double> state;  // the model state (node positions) of this point
 };
 
 struct BranchOptions {

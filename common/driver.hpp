@@ -56,6 +56,16 @@ class Dynamics {
   /// Whether the state of the last sample may count for the outcome (entrance: only once the
   /// capsule is inside the tube).
   virtual bool counts_for_outcome() const { return true; }
+  /// Steady solve (steady_solve.hpp): into drift, the field that relaxes the conserved
+  /// quantities of the motion (volume, centroid) to their initial values at unit rate; false
+  /// where the scene has no steady solve.
+  virtual bool steady_drift(const double* /*y*/, double* /*drift*/) { return false; }
+  /// Adds d(drift)/dy to jac (column-major state_size()^2); false: the solver takes
+  /// difference quotients of steady_drift instead.
+  virtual bool add_steady_drift_jacobian(const double* /*y*/, double* /*jac*/) { return false; }
+  /// Fields along which the model's Jacobian is neutral by a symmetry of the scene (rotation
+  /// about the axis of the circular pore): left out of the stability check.
+  virtual std::vector<std::vector<double>> neutral_modes(const double* /*y*/) { return {}; }
   virtual long rhs_evaluations() const = 0;
 };
 
@@ -93,6 +103,10 @@ struct RunControl {
   int kill_after_checkpoints = 0;
   /// Simulated time between the state snapshots kept for result.h5 (0: none).
   double snapshot_interval = 0.0;
+  /// `--steady`: the first guess of the solve (empty: the model's initial state) and what
+  /// it is (e.g. the axisymmetric steady shape mapped onto the 3D mesh).
+  std::vector<double> first_guess;
+  std::string first_guess_name;
 };
 
 /// A model's integration defaults, for what RunControl leaves at 0.

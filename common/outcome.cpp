@@ -40,6 +40,8 @@ std::string_view outcome_name(Outcome o) {
       return "diverged";
     case Outcome::TimeLimit:
       return "time_limit";
+    case Outcome::UnstableEquilibrium:
+      return "unstable_equilibrium";
   }
   std::abort();
 }

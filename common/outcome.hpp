@@ -7,7 +7,17 @@
 
 namespace capsule::common {
 
-enum class Outcome { Steady, ContinuousElongation, ContinuousDeformation, Diverged, TimeLimit };
+/// UnstableEquilibrium: a steady solve (`--steady`) found a shape that does not move but that
+/// time stepping leaves (an eigenvalue with positive real part, or a verification run that
+/// left it): not the steady state of the flow.
+enum class Outcome {
+  Steady,
+  ContinuousElongation,
+  ContinuousDeformation,
+  Diverged,
+  TimeLimit,
+  UnstableEquilibrium
+};
 std::string_view outcome_name(Outcome o);
 
 /// What "steady" looks at. Shape: the largest normal velocity of the membrane in the

@@ -22,6 +22,40 @@ nlohmann::json intervals(const std::vector<Interval>& v) {
   return a;
 }
 
+// `--steady`: the solve (residuals in V), the stability check and the verification run.
+nlohmann::json steady_solve_json(const SteadySolveReport& p) {
+  const SteadySolveResult& s = p.solve;
+  nlohmann::json ev = nlohmann::json::array();
+  for (const std::complex<double>& e : s.stability.eigenvalues)
+    ev.push_back({number(e.real()), number(e.imag())});
+  return {{"first_guess", p.first_guess},
+          {"converged", s.converged},
+          {"note", s.note},
+          {"residual", number(s.residual)},
+          {"shape_residual", number(s.shape_residual)},
+          {"pseudo_time_steps", s.pseudo_steps},
+          {"rejected_steps", s.rejected_steps},
+          {"gmres_iterations", s.linear_iterations},
+          {"jacobians", s.jacobians},
+          {"factorizations", s.factorizations},
+          {"rhs_evaluations", s.rhs_evaluations},
+          {"wall_seconds", s.wall_seconds},
+          {"stability",
+           {{"rightmost_eigenvalue", number(s.stability.rightmost)},
+            {"threshold", p.stability_threshold},
+            {"eigenvalues_re_im", ev},
+            {"note", s.stability.note}}},
+          {"verification",
+           {{"method",
+             "BDF run from the solution perturbed along the least stable mode; steady by the "
+             "run's criterion and back within twice the perturbation"},
+            {"perturbation", p.perturbation},
+            {"outcome", p.verification},
+            {"residual", number(p.verification_residual)},
+            {"displacement", number(p.verification_displacement)},
+            {"verified", p.stable}}}};
+}
+
 nlohmann::json summary(const RunResult& r) {
   const Scene& s = r.scene;
   const ProfileMetrics& m = r.metrics;
@@ -70,6 +104,7 @@ nlohmann::json summary(const RunResult& r) {
          "mesh scale there (the reference paper's section 5), so the shape in this zone depends "
          "on the mesh and the fold pattern need not be unique; `capsule study folds` measures "
          "it over mesh levels"}};
+  if (r.steady_solve) j["steady_solve"] = steady_solve_json(*r.steady_solve);
   if (!r.note.empty()) j["note"] = r.note;
   j["version"] = CAPSULE_VERSION;
   return j;

@@ -4,6 +4,7 @@
 
 #include <array>
 #include <cmath>
+#include <complex>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -53,6 +54,42 @@ struct FoldReport {
   double at_z = NAN;
 };
 
+/// The stability of a steady state: eigenvalues of J_p nearest zero (rightmost first).
+struct SteadyStability {
+  std::vector<std::complex<double>> eigenvalues;
+  double rightmost = NAN;                  // largest real part among them
+  std::vector<double> least_stable_mode;  // its eigenvector (real part, max |.| = 1)
+  std::string note;                        // what was computed, or why not
+};
+
+struct SteadySolveResult {
+  bool converged = false;
+  std::string note;  // why the solve stopped
+  std::vector<double> state;
+  int pseudo_steps = 0, rejected_steps = 0, linear_iterations = 0;
+  int jacobians = 0, factorizations = 0;
+  long rhs_evaluations = 0;
+  double residual = NAN;        // max |G|
+  double shape_residual = NAN;  // Dynamics::normal_velocity of dy/dt there
+  double wall_seconds = 0;
+  SteadyStability stability;
+};
+
+/// What `--steady` reports in summary.json ("steady_solve").
+struct SteadySolveReport {
+  SteadySolveResult solve;
+  std::string first_guess;  // where the solve started
+  /// Verification: a BDF run from the solution, perturbed along the least stable mode by
+  /// `perturbation` (max node displacement, ell), must be steady by the run's criterion.
+  double perturbation = 0;
+  std::string verification;  // "steady", or the outcome it ended with
+  double verification_residual = NAN;
+  double verification_displacement = NAN;  // max |y(end) - y*| over the state
+  bool stable = false;
+  /// At or below this rightmost eigenvalue (in V / ell) the state counts as stable.
+  double stability_threshold = 0;
+};
+
 struct RunResult {
   Scene scene;
   ModelKind model = ModelKind::Axisym;  // the model that ran (never Auto)
@@ -76,6 +113,8 @@ struct RunResult {
   /// Scene-specific metrics added to summary.json (e.g. taylor_deformation in shear).
   std::vector<std::pair<std::string, double>> extra_metrics;
   std::optional<FoldReport> folds;
+  /// `--steady`: the solve, the stability check and the verification run.
+  std::optional<SteadySolveReport> steady_solve;
   /// 3D: the z = 0 cross-section (x, y), written as cross_section.csv.
   std::vector<std::array<double, 2>> cross_section;
   /// The model's final state vector (model-specific; axisym: the start of a continuation).

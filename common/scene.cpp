@@ -135,7 +135,7 @@ void from_json(const nlohmann::json& j, SteadyCriterion& e) {
 // The persisted fields (all but the output folder and --quiet), listed once for both ways.
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(Scene, model, pore, scene, law, skalak_c, size_ratio, ca, mesh,
                                    t_end, dt, threads, entrance_b, steady_criterion, steady_tol,
-                                   wall_mesh)
+                                   wall_mesh, steady_solve)
 
 std::string scene_to_json(const Scene& s) {
   return nlohmann::json(s).dump();
@@ -199,6 +199,11 @@ std::optional<ValidationError> validate(const Scene& s) {
   if (s.scene == SceneKind::Entrance && s.model == ModelKind::ThreeD)
     return E{"--scene", "entrance",
              "pore, shear, extension (the 3D model has no entrance scene; use --model axisym)"};
+  if (s.steady_solve && s.scene != SceneKind::Pore)
+    return E{"--scene", std::string(name(s.scene)),
+             "pore (--steady solves the pore scene; the others are time-stepped)"};
+  if (s.steady_solve && s.dt > 0.0)
+    return E{"--dt", format_value(s.dt), "0 (--steady verifies its solution by adaptive BDF)"};
   return std::nullopt;
 }
 

@@ -59,6 +59,9 @@ struct Scene {
   SteadyCriterion steady_criterion = SteadyCriterion::Shape;
   double steady_tol = 0.0;  // 0: the criterion's default (steady_tolerance)
   double wall_mesh = 0.0;   // 3D wall mesh size over the central 4 ell; 0 = by level
+  /// `--steady`: solve for the steady shape (pore scenes, steady_solve.hpp) instead of
+  /// integrating in time to the outcome.
+  bool steady_solve = false;
   bool quiet = false;
   std::string out;  // output folder
 };

@@ -16,7 +16,10 @@ std::string exact(double v) {
 }
 
 const char* kind_name(ValueKind k) {
-  return k == ValueKind::Name ? "text" : k == ValueKind::Number ? "a number" : "an integer";
+  return k == ValueKind::Name     ? "text"
+         : k == ValueKind::Number ? "a number"
+         : k == ValueKind::Flag   ? "true or false"
+                                  : "an integer";
 }
 
 std::string type_name(toml::node_type t) {
@@ -70,7 +73,9 @@ std::optional<std::string> read_case_file(const std::filesystem::path& file, Raw
       raw.quiet = *node.value<bool>();
     } else if (const SceneField* f = scene_field_by_key(key)) {
       std::string text;
-      if (f->kind == ValueKind::Name && node.is_string())
+      if (f->kind == ValueKind::Flag && node.is_boolean())
+        text = *node.value<bool>() ? "true" : "false";
+      else if (f->kind == ValueKind::Name && node.is_string())
         text = *node.value<std::string>();
       else if (f->kind == ValueKind::Integer && node.is_integer())
         text = std::to_string(*node.value<long long>());
@@ -100,7 +105,8 @@ std::string case_toml(const common::Scene& s, const std::string& comment) {
   const nlohmann::json j = nlohmann::json::parse(common::scene_to_json(s));
   for (const SceneField& f : scene_fields()) {
     const nlohmann::json& v = j.at(f.key);
-    const std::string value = v.is_string()           ? "\"" + v.get<std::string>() + "\""
+    const std::string value = v.is_boolean()          ? (v.get<bool>() ? "true" : "false")
+                              : v.is_string()         ? "\"" + v.get<std::string>() + "\""
                               : v.is_number_integer() ? std::to_string(v.get<long long>())
                                                       : exact(v.get<double>());
     t += std::string(f.key) + " = " + value + "\n";

@@ -48,6 +48,9 @@ const std::vector<SceneField>& scene_fields() {
       {"wall_mesh", "--wall-mesh", ValueKind::Number, "0",
        "3D wall element size over the central 4 ell in ell (ends 1.6x), in [0.03, 0.5]; "
        "0 = by --mesh (0.35, 0.2, 0.14, 0.1, 0.07)"},
+      {"steady_solve", "--steady", ValueKind::Flag, "false",
+       "pore scenes: solve for the steady shape directly (Newton-Krylov with pseudo-transient "
+       "continuation, then a stability check and a verification run) instead of time stepping"},
   };
   return fields;
 }
@@ -65,6 +68,11 @@ RawScene::RawScene() {
 void add_scene_options(CLI::App* app, RawScene& raw, const std::vector<std::string>& keys) {
   for (const SceneField& f : scene_fields()) {
     if (!keys.empty() && std::find(keys.begin(), keys.end(), f.key) == keys.end()) continue;
+    if (f.kind == ValueKind::Flag) {
+      std::string& value = raw.values[f.key];
+      app->add_flag_callback(f.flag, [&value] { value = "true"; }, f.help);
+      continue;
+    }
     const char* type = f.kind == ValueKind::Name     ? "NAME"
                        : f.kind == ValueKind::Number ? "NUMBER"
                                                      : "INTEGER";
@@ -93,6 +101,7 @@ std::optional<common::ValidationError> to_scene(const RawScene& raw, common::Sce
   if (!steady) return E{"--steady-criterion", text("steady_criterion"), "shape, area"};
   s.model = *model, s.pore = *pore, s.scene = *scene, s.law = *law;
   s.steady_criterion = *steady;
+  s.steady_solve = text("steady_solve") == "true";
   s.quiet = raw.quiet;
   s.out = raw.out;
   std::map<std::string, std::string> typed;  // flag -> text, for unparsable numbers
@@ -205,7 +214,8 @@ std::vector<std::pair<std::string, std::string>> result_keys(const common::Scene
           {"--entrance-b", n(s.entrance_b)},
           {"--steady-criterion", std::string(common::name(s.steady_criterion))},
           {"--steady-tol", n(s.steady_tol)},
-          {"--wall-mesh", n(s.wall_mesh)}};
+          {"--wall-mesh", n(s.wall_mesh)},
+          {"--steady", s.steady_solve ? "true" : "false"}};
 }
 
 }  // namespace

@@ -16,7 +16,7 @@
 
 namespace capsule::compare {
 
-enum class ValueKind { Name, Number, Integer };
+enum class ValueKind { Name, Number, Integer, Flag };
 
 /// One scene option: its case-file key (the Scene / summary.json name), its flag, the kind
 /// of value, its default and its help line (with range and unit).

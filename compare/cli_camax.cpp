@@ -32,7 +32,8 @@ class CamaxCommand final : public Subcommand {
     // Probes run one thread each (two at once); --threads would be ignored.
     std::vector<std::string> used;
     for (const CLI::Option* o : app->get_options())
-      if (o->get_name() != "--threads") used.push_back(o->get_name());
+      if (o->get_name() != "--threads" && o->get_name() != "--steady")
+        used.push_back(o->get_name());
     if (const std::string e = unused_option(*app, used, "camax"); !e.empty())
       return input_error("camax", e);
     common::Scene s;

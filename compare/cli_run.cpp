@@ -19,6 +19,7 @@
 #include "common/run_folder.hpp"
 #include "compare/case_file.hpp"
 #include "compare/cli.hpp"
+#include "compare/first_guess.hpp"
 #include "compare/commands.hpp"
 #include "compare/run_checks.hpp"
 #include "threed/run.hpp"
@@ -175,6 +176,16 @@ class RunCommand final : public Subcommand {
     control.folder = out;
     control.restart_steps = restart_steps_;
     control.kill_after_checkpoints = kill_after_;
+    if (s.steady_solve && s.model == common::ModelKind::ThreeD && s.pore == common::PoreKind::Circle) {
+      const FirstGuess g = axisym_first_guess(s);
+      control.first_guess = g.state;
+      control.first_guess_name = g.state.empty() ? "" : g.name;
+      if (!s.quiet)
+        std::fprintf(stderr, "%s\n",
+                     g.state.empty() ? "the axisymmetric steady solve failed: 3D starts from the "
+                                       "initial shape"
+                                     : ("first guess: " + g.name).c_str());
+    }
     common::RunResult r = s.model == common::ModelKind::ThreeD ? threed::run(s, control, from)
                                                                : axisym::run(s, control, from);
     r.model_reason = reason;

@@ -6,7 +6,7 @@ if [ "$(id -u)" -ne 0 ]; then sudo="sudo"; fi
 $sudo apt-get update -qq
 DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends \
   cmake g++ make pkg-config git \
-  libeigen3-dev libboost-math-dev libsundials-dev \
+  libeigen3-dev libspectra-dev libboost-math-dev libsundials-dev \
   libhdf5-dev hdf5-tools \
   libgtest-dev libgmock-dev libbenchmark-dev \
   gnuplot-nox \

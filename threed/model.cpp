@@ -146,13 +146,33 @@ Eigen::MatrixXd Model::jacobian(const Points& x) const {
   return j;
 }
 
-void remove_net_flux(const SurfaceMesh& topology, const Points& x, Points& v) {
-  // Flux of the P2 velocity through the P2 surface, Phi = sum_i v_i . w_i with
-  // w_i = int N_i n dS; the smallest nodal correction removing it is -Phi w_i / sum |w|^2.
+Points flux_weights(const SurfaceMesh& topology, const Points& x) {
   Points w = Points::Zero(x.rows(), 3);
   for_each_surface_point(topology, x, 4, [&](const SurfacePoint& p) {
     for (int i = 0; i < 6; ++i) w.row((*p.element)[i]) += p.basis->n[i] * p.n_da.transpose();
   });
+  return w;
+}
+
+std::array<Points, 3> centroid_gradient(const SurfaceMesh& topology, const Points& x) {
+  const Eigen::Vector3d c = volume_centroid(topology, x);
+  std::array<Points, 3> g;
+  for (Points& gk : g) gk = Points::Zero(x.rows(), 3);
+  double vol = 0.0;
+  for_each_surface_point(topology, x, 6, [&](const SurfacePoint& p) {
+    vol += p.x.dot(p.n_da) / 3.0;
+    for (int k = 0; k < 3; ++k)
+      for (int i = 0; i < 6; ++i)
+        g[k].row((*p.element)[i]) += (p.x[k] - c[k]) * p.basis->n[i] * p.n_da.transpose();
+  });
+  for (Points& gk : g) gk /= vol;
+  return g;
+}
+
+void remove_net_flux(const SurfaceMesh& topology, const Points& x, Points& v) {
+  // Flux of the P2 velocity through the P2 surface, Phi = sum_i v_i . w_i; the smallest
+  // nodal correction removing it is -Phi w_i / sum |w|^2.
+  const Points w = flux_weights(topology, x);
   const double phi = (v.array() * w.array()).sum(), norm2 = w.squaredNorm();
   v -= (phi / norm2) * w;
 }

@@ -5,6 +5,7 @@
 // q from the membrane FE (membrane.hpp). Unbounded scenes scale lengths by a and
 // Ca = mu rate a / G_s: `shear` v_inf = (y, 0, 0), `extension` v_inf = (-x/2, -y/2, z).
 
+#include <array>
 #include <vector>
 
 #include "common/constitutive.hpp"
@@ -27,6 +28,14 @@ struct ModelOptions {
   /// Remove the net flux of the node velocities through the surface (see remove_net_flux).
   bool volume_correction = false;
 };
+
+/// The P2 normal weights w_i = int_S N_i n dS: the flux of nodal velocities v through the
+/// surface x is sum_i v_i . w_i, and w is the gradient of the enclosed volume in x.
+Points flux_weights(const SurfaceMesh& topology, const Points& x);
+
+/// The gradient of the volume centroid c in the node positions: g[k](i, j) = dc_k / dx_ij =
+/// (1/V) int_S (x_k - c_k) N_i n_j dS.
+std::array<Points, 3> centroid_gradient(const SurfaceMesh& topology, const Points& x);
 
 /// Subtracts from v the smallest nodal field along the P2 normal weights that makes the
 /// volume flux of v through the P2 surface x exactly zero.

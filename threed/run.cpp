@@ -9,6 +9,7 @@
 #include <optional>
 
 #include "common/io.hpp"
+#include "common/steady_solve.hpp"
 #include "threed/cuts.hpp"
 
 namespace capsule::threed {
@@ -67,7 +68,11 @@ class ThreeDDynamics final : public common::Dynamics {
         // Relative to the discrete initial sphere, so that the P2 geometry error is not counted.
         area0_(surface_area(m.mesh())),
         vol0_(enclosed_volume(m.mesh())),
-        zero_tau_(m.mesh().nodes(), Eigen::Matrix3d::Zero()) {}
+        zero_tau_(m.mesh().nodes(), Eigen::Matrix3d::Zero()) {
+    SurfaceMesh start = m.mesh();
+    start.x = m.initial_positions();
+    start_volume_ = enclosed_volume(start);
+  }
   int state_size() const override { return m_.state_size(); }
   std::vector<double> initial_state() const override {
     const Points x0 = m_.initial_positions();
@@ -116,12 +121,51 @@ class ThreeDDynamics final : public common::Dynamics {
     return v.cwiseProduct(node_normals(m, m.x)).rowwise().sum().cwiseAbs().maxCoeff();
   }
   long rhs_evaluations() const override { return m_.rhs_evaluations(); }
+  // The steady solve of the pore scene: relax the volume to the initial shape's along the
+  // volume gradient w (flux_weights) and the centroid to the origin by a uniform translation.
+  bool steady_drift(const double* y, double* drift) override {
+    if (!pore_) return false;
+    SurfaceMesh m = m_.mesh();
+    m.x = positions(y);
+    if (!m.x.allFinite()) return false;
+    const Points w = flux_weights(m, m.x);
+    Eigen::Map<Points> d(drift, m.nodes(), 3);
+    d = (-(enclosed_volume(m) / start_volume_ - 1.0) * start_volume_ / w.squaredNorm()) * w;
+    d.rowwise() -= volume_centroid(m, m.x).transpose();
+    return true;
+  }
+  // d(drift)/dy at a state of the right volume: -w w^T / |w|^2 (the gradient of V is w) and
+  // minus the centroid gradient on every node's component.
+  bool add_steady_drift_jacobian(const double* y, double* jac) override {
+    if (!pore_) return false;
+    SurfaceMesh m = m_.mesh();
+    m.x = positions(y);
+    const Points w = flux_weights(m, m.x);
+    const std::array<Points, 3> gc = centroid_gradient(m, m.x);
+    const Eigen::Index n = 3 * static_cast<Eigen::Index>(m.nodes());
+    Eigen::Map<Eigen::MatrixXd> j(jac, n, n);
+    const Eigen::Map<const Eigen::RowVectorXd> wr(w.data(), n);  // row-major: state order
+    j -= (wr.transpose() / w.squaredNorm()) * wr;
+    for (int k = 0; k < 3; ++k) {
+      const Eigen::Map<const Eigen::RowVectorXd> g(gc[k].data(), n);
+      for (Eigen::Index row = k; row < n; row += 3) j.row(row) -= g;
+    }
+    return true;
+  }
+  // The circular pore is symmetric about its axis: a rigid rotation about z is neutral.
+  std::vector<std::vector<double>> neutral_modes(const double* y) override {
+    if (!pore_ || m_.options().wall.shape != PoreShape::Circle) return {};
+    const Eigen::Map<const Points> x = positions(y);
+    Points rot(x.rows(), 3);
+    rot.col(0) = -x.col(1), rot.col(1) = x.col(0), rot.col(2).setZero();
+    return {std::vector<double>(rot.data(), rot.data() + rot.size())};
+  }
 
  private:
   Eigen::Map<const Points> positions(const double* y) const { return {y, m_.mesh().nodes(), 3}; }
   Model& m_;
   bool pore_;
-  double area0_, vol0_;
+  double area0_, vol0_, start_volume_ = 1.0;
   std::vector<Eigen::Matrix3d> zero_tau_;  // the profile cut needs no tensions here
 };
 
@@ -257,9 +301,9 @@ common::RunResult run(const common::Scene& s, const RunControl& control,
   res.capsule_nodes = model.mesh().nodes();
   res.capsule_elements = model.mesh().elements();
   res.wall_nodes = model.wall().nodes();
-  common::DriverResult d =
-      common::drive(dyn, common::integration(integration_defaults(s.mesh), s.t_end, s.dt, control),
-                    c, common::scene_to_json(s), from);
+  const common::Integration how =
+      common::integration(integration_defaults(s.mesh), s.t_end, s.dt, control);
+  common::DriverResult d = common::drive_scene(dyn, how, c, s, from, res.steady_solve);
   std::vector<common::Snapshot> snapshots = std::move(d.snapshots);
   common::fill_from_driver(res, std::move(d));
   const Points x = Eigen::Map<const Points>(res.state.data(), model.mesh().nodes(), 3);

@@ -1,0 +1,453 @@
+#include "common/steady_solve.hpp"
+
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.h>
+#include <sunlinsol/sunlinsol_spgmr.h>
+
+#include <Eigen/Dense>
+#include <Spectra/GenEigsSolver.h>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
+namespace capsule::common {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using Eigen::VectorXd;
+
+double seconds_since(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+// Unit vectors of the neutral modes of the scene at y (orthonormalised).
+std::vector<VectorXd> neutral_basis(Dynamics& m, const VectorXd& y) {
+  std::vector<VectorXd> basis;
+  for (const auto& f : m.neutral_modes(y.data())) {
+    VectorXd v = Eigen::Map<const VectorXd>(f.data(), y.size());
+    for (const VectorXd& u : basis) v -= u.dot(v) * u;
+    if (v.norm() > 0) basis.push_back(v.normalized());
+  }
+  return basis;
+}
+
+// G(y) = dy/dt + drift: false when the state is outside the fluid or the model has no drift.
+// Along a neutral mode (rotation about the axis of the circular pore) the discrete wall
+// leaves a small constant drift (a slow rigid rotation, which the shape criterion of time
+// stepping does not see): G leaves the motion along it out and pins its phase at y0's.
+class SteadyResidual {
+ public:
+  SteadyResidual(Dynamics& m, const VectorXd& y0)
+      : m_(m), n_(m.state_size()), drift_(n_), y0_(y0), pins_(neutral_basis(m, y0)) {}
+  bool operator()(const VectorXd& y, VectorXd& g) {
+    g.resize(n_);
+    if (!m_.rhs(y.data(), g.data()) || !m_.steady_drift(y.data(), drift_.data())) return false;
+    for (const VectorXd& u : neutral_basis(m_, y)) g -= u.dot(g) * u;
+    g += drift_;
+    for (const VectorXd& u : pins_) g -= u.dot(y - y0_) * u;
+    return g.allFinite();
+  }
+  /// J_p = the model's Jacobian plus the drift's (difference quotients: the drift is cheap,
+  /// integrals over the surface, no boundary-integral solve).
+  bool preconditioner_matrix(const VectorXd& y, Eigen::MatrixXd& jp) {
+    jp.resize(n_, n_);
+    if (!m_.jacobian(y.data(), jp.data())) return false;
+    if (m_.add_steady_drift_jacobian(y.data(), jp.data())) return jp.allFinite();
+    VectorXd d0(n_), d1(n_), yh = y;
+    if (!m_.steady_drift(y.data(), d0.data())) return false;
+    for (int j = 0; j < n_; ++j) {
+      const double h = 1e-7 * std::max(1.0, std::abs(y[j]));
+      yh[j] = y[j] + h;
+      const bool ok = m_.steady_drift(yh.data(), d1.data());
+      yh[j] = y[j];
+      if (!ok) return false;
+      jp.col(j) += (d1 - d0) / h;
+    }
+    return jp.allFinite();
+  }
+  Dynamics& model() { return m_; }
+
+ private:
+  Dynamics& m_;
+  int n_;
+  VectorXd drift_, y0_;
+  std::vector<VectorXd> pins_;
+};
+
+// SUNDIALS' GMRES on (I / dtau - J) d = G, J d by difference quotients of G at y, right-
+// preconditioned by the LU of (s I - J_p).
+class KrylovStep {
+ public:
+  KrylovStep(SteadyResidual& g, int n, int krylov_max) : g_(g), n_(n) {
+    if (SUNContext_Create(nullptr, &ctx_) != 0) throw std::runtime_error("SUNContext_Create");
+    x_ = N_VNew_Serial(n, ctx_);
+    b_ = N_VNew_Serial(n, ctx_);
+    ls_ = SUNLinSol_SPGMR(x_, SUN_PREC_RIGHT, krylov_max, ctx_);
+    SUNLinSol_SPGMRSetMaxRestarts(ls_, 1);
+    SUNLinSolSetATimes(ls_, this, &KrylovStep::atimes);
+    SUNLinSolSetPreconditioner(ls_, this, nullptr, &KrylovStep::psolve);
+    SUNLinSolInitialize(ls_);
+  }
+  ~KrylovStep() {
+    SUNLinSolFree(ls_);
+    N_VDestroy(b_);
+    N_VDestroy(x_);
+    SUNContext_Free(&ctx_);
+  }
+  KrylovStep(const KrylovStep&) = delete;
+  KrylovStep& operator=(const KrylovStep&) = delete;
+
+  void factor(const Eigen::MatrixXd& jp, double shift) {
+    Eigen::MatrixXd p = -jp;
+    p.diagonal().array() += shift;
+    lu_.compute(p);
+    shift_ = shift;
+  }
+  double shift() const { return shift_; }
+  /// d for the state y (with G(y) = g); false when GMRES did not reach the tolerance.
+  bool solve(const VectorXd& y, const VectorXd& g, double dtau, double tol, VectorXd& d) {
+    return solve(y, g, g, dtau, tol, d);
+  }
+  /// (I / dtau - J) d = b at the state y with G(y) = g.
+  bool solve(const VectorXd& y, const VectorXd& g, const VectorXd& b, double dtau, double tol,
+             VectorXd& d) {
+    y_ = &y, g0_ = &g, dtau_ = dtau, eval_failed_ = false;
+    std::copy_n(b.data(), n_, N_VGetArrayPointer(b_));
+    N_VConst(0.0, x_);
+    const int flag = SUNLinSolSolve(ls_, nullptr, x_, b_, tol);
+    iterations_ += SUNLinSolNumIters(ls_);
+    d = Eigen::Map<const VectorXd>(N_VGetArrayPointer(x_), n_);
+    return flag == SUNLS_SUCCESS && !eval_failed_ && d.allFinite();
+  }
+  int iterations() const { return iterations_; }
+  int last_iterations() const { return SUNLinSolNumIters(ls_); }
+
+ private:
+  static int atimes(void* data, N_Vector v, N_Vector z) {
+    auto* self = static_cast<KrylovStep*>(data);
+    const Eigen::Map<const VectorXd> vv(N_VGetArrayPointer(v), self->n_);
+    Eigen::Map<VectorXd> zz(N_VGetArrayPointer(z), self->n_);
+    const double vn = vv.norm();
+    if (vn == 0.0) return zz.setZero(), 0;
+    const double h = 1e-7 * (1.0 + self->y_->norm()) / vn;
+    self->gh_.resize(self->n_);
+    if (!self->g_(*self->y_ + h * vv, self->gh_)) return self->eval_failed_ = true, 1;
+    zz = vv / self->dtau_ - (self->gh_ - *self->g0_) / h;
+    return 0;
+  }
+  static int psolve(void* data, N_Vector r, N_Vector z, sunrealtype, int) {
+    auto* self = static_cast<KrylovStep*>(data);
+    Eigen::Map<VectorXd>(N_VGetArrayPointer(z), self->n_) =
+        self->lu_.solve(Eigen::Map<const VectorXd>(N_VGetArrayPointer(r), self->n_));
+    return 0;
+  }
+
+  SteadyResidual& g_;
+  int n_;
+  SUNContext ctx_ = nullptr;
+  N_Vector x_ = nullptr, b_ = nullptr;
+  SUNLinearSolver ls_ = nullptr;
+  Eigen::PartialPivLU<Eigen::MatrixXd> lu_;
+  double shift_ = 0;
+  const VectorXd* y_ = nullptr;
+  const VectorXd* g0_ = nullptr;
+  VectorXd gh_;
+  double dtau_ = 1;
+  bool eval_failed_ = false;
+  int iterations_ = 0;
+};
+
+// Spectra's operator: the implicit Euler step of the linearised motion about the steady
+// state y, x -> (I - dtau J)^-1 x, with the exact J (difference quotients of G, GMRES), the
+// modes neutral by symmetry projected out. Its eigenvalues mu = 1 / (1 - dtau lambda) exceed
+// 1 in modulus exactly for the lambda inside the disc |1 - dtau lambda| < 1, all of which
+// have Re lambda > 0: an unstable state shows as |mu| > 1 whatever J_p (the preconditioner,
+// which leaves out the shape dependence of the operator) says.
+class LinearisedStep {
+ public:
+  using Scalar = double;
+  LinearisedStep(KrylovStep& k, const VectorXd& y, const VectorXd& g, double dtau,
+                 const std::vector<std::vector<double>>& neutral)
+      : k_(k), y_(y), g_(g), dtau_(dtau) {
+    for (const auto& f : neutral) {
+      VectorXd v = Eigen::Map<const VectorXd>(f.data(), y.size());
+      for (const VectorXd& u : neutral_) v -= u.dot(v) * u;
+      if (v.norm() > 0) neutral_.push_back(v.normalized());
+    }
+  }
+  Eigen::Index rows() const { return y_.size(); }
+  Eigen::Index cols() const { return y_.size(); }
+  void perform_op(const double* x, double* out) const {
+    VectorXd b = Eigen::Map<const VectorXd>(x, rows()) / dtau_, d;
+    project(b);
+    if (!k_.solve(y_, g_, b, dtau_, 1e-6 * std::max(b.norm(), 1e-300), d)) failed_ = true;
+    project(d);
+    Eigen::Map<VectorXd>(out, rows()) = d;
+    ++ops_;
+  }
+  bool failed() const { return failed_; }
+  int ops() const { return ops_; }
+
+ private:
+  void project(VectorXd& v) const {
+    for (const VectorXd& u : neutral_) v -= u.dot(v) * u;
+  }
+  KrylovStep& k_;
+  const VectorXd &y_, &g_;
+  double dtau_;
+  std::vector<VectorXd> neutral_;
+  mutable bool failed_ = false;
+  mutable int ops_ = 0;
+};
+
+// The eigenvalues of the linearised motion about y nearest the unstable half-plane (the
+// dominant ones of the implicit Euler step, dtau = 1).
+SteadyStability stability(KrylovStep& k, const VectorXd& y, const VectorXd& g,
+                          const std::vector<std::vector<double>>& neutral) {
+  SteadyStability s;
+  const double dtau = 1.0;
+  const Eigen::Index n = y.size();
+  LinearisedStep op(k, y, g, dtau, neutral);
+  // Only the sign of the rightmost real part matters: a few eigenvalues to 1e-4 (each
+  // operation is a GMRES solve, about 25 right-hand sides in 3D).
+  const Eigen::Index nev = std::min<Eigen::Index>(3, n - 2), ncv = std::min<Eigen::Index>(10, n);
+  Spectra::GenEigsSolver<LinearisedStep> eigs(op, nev, ncv);
+  eigs.init();
+  eigs.compute(Spectra::SortRule::LargestMagn, 30, 1e-4);
+  if (eigs.info() != Spectra::CompInfo::Successful || op.failed()) {
+    s.note = op.failed() ? "GMRES failed in the stability check"
+                         : "Arnoldi (Spectra) did not converge in 30 restarts";
+    return s;
+  }
+  const Eigen::VectorXcd mu = eigs.eigenvalues();
+  const Eigen::MatrixXcd vectors = eigs.eigenvectors();
+  for (Eigen::Index i = 0; i < mu.size(); ++i) {
+    const std::complex<double> lambda = (1.0 - 1.0 / mu[i]) / dtau;
+    s.eigenvalues.push_back(lambda);
+    if (!(lambda.real() <= s.rightmost)) {
+      s.rightmost = lambda.real();
+      VectorXd v = vectors.col(i).real();
+      if (v.norm() < 1e-8) v = vectors.col(i).imag();
+      v /= v.cwiseAbs().maxCoeff();
+      s.least_stable_mode.assign(v.data(), v.data() + n);
+    }
+  }
+  std::sort(s.eigenvalues.begin(), s.eigenvalues.end(),
+            [](auto a, auto b) { return a.real() > b.real(); });
+  char buf[240];
+  std::snprintf(buf, sizeof buf,
+                "the %d dominant eigenvalues of the linearised implicit Euler step (dtau = 1, "
+                "exact Jacobian by GMRES, Arnoldi: %d steps), %zu neutral mode(s) projected out",
+                static_cast<int>(mu.size()), op.ops(), neutral.size());
+  s.note = buf;
+  return s;
+}
+
+}  // namespace
+
+SteadySolveResult solve_steady(Dynamics& m, const std::vector<double>& y0,
+                               const SteadySolveOptions& o) {
+  const auto start = Clock::now();
+  const long rhs_before = m.rhs_evaluations();
+  const int n = m.state_size();
+  VectorXd y = Eigen::Map<const VectorXd>(y0.data(), n), gy, yn, gn, d;
+  SteadyResidual g(m, y);
+  KrylovStep krylov(g, n, o.krylov_max);
+  SteadySolveResult r;
+  Eigen::MatrixXd jp;
+  auto finish = [&](bool converged, const std::string& note) {
+    r.converged = converged, r.note = note;
+    r.state.assign(y.data(), y.data() + n);
+    r.residual = gy.size() ? gy.cwiseAbs().maxCoeff() : NAN;
+    VectorXd ydot(n);
+    r.shape_residual =
+        m.rhs(y.data(), ydot.data()) ? m.normal_velocity(y.data(), ydot.data()) : NAN;
+    r.linear_iterations = krylov.iterations();
+    if (converged) {
+      if (krylov.shift() != 1.0) krylov.factor(jp, 1.0), ++r.factorizations;
+      r.stability = stability(krylov, y, gy, m.neutral_modes(y.data()));
+    }
+    r.rhs_evaluations = m.rhs_evaluations() - rhs_before;
+    r.wall_seconds = seconds_since(start);
+    return r;
+  };
+  if (!g(y, gy)) return finish(false, "the first guess is outside the fluid (or no steady drift)");
+  double dtau = o.dtau0;
+  bool fresh = false;  // J_p evaluated at the current state
+  for (;;) {
+    const double res = gy.cwiseAbs().maxCoeff();
+    if (o.progress) {
+      char line[200];
+      std::snprintf(line, sizeof line,
+                    "steady: step %d, residual %.2e, dtau %.2e, %d GMRES iterations, %.0f s",
+                    r.pseudo_steps, res, dtau, krylov.iterations(), seconds_since(start));
+      o.progress(line);
+    }
+    if (res <= o.tolerance) return finish(true, "converged");
+    if (r.pseudo_steps >= o.max_steps) {
+      char note[160];
+      std::snprintf(note, sizeof note,
+                    "no convergence in %d pseudo-time steps (residual %.2e > %.1e)", o.max_steps,
+                    res, o.tolerance);
+      return finish(false, note);
+    }
+    if (dtau < 1e-6) return finish(false, "pseudo-time step below 1e-6: no path to a steady state");
+    const double shift = std::max(1.0 / dtau, o.shift_min);
+    if (jp.size() == 0 || (!fresh && krylov.last_iterations() > o.krylov_max / 3)) {
+      if (!g.preconditioner_matrix(y, jp)) return finish(false, "the model Jacobian failed");
+      ++r.jacobians, fresh = true;
+      krylov.factor(jp, shift), ++r.factorizations;
+    } else if (shift > 3.0 * krylov.shift() || shift < krylov.shift() / 3.0) {
+      krylov.factor(jp, shift), ++r.factorizations;
+    }
+    const bool solved = krylov.solve(y, gy, dtau, o.forcing * gy.norm(), d);
+    bool accepted = false;
+    if (solved) {
+      yn = y + d;
+      accepted = g(yn, gn) && gn.norm() <= 4.0 * gy.norm();
+    }
+    if (!accepted) {
+      ++r.rejected_steps;
+      if (!solved && !fresh) {
+        jp.resize(0, 0);  // a stale preconditioner first; then a shorter step
+        continue;
+      }
+      dtau /= 4.0;
+      continue;
+    }
+    ++r.pseudo_steps;
+    dtau = std::min(o.dtau_max, dtau * std::min(10.0, gy.norm() / gn.norm()));  // SER
+    y.swap(yn), gy.swap(gn);
+    fresh = false;
+  }
+}
+
+namespace {
+
+// The model from another initial state (the verification run starts at the solution).
+class StartingAt final : public Dynamics {
+ public:
+  StartingAt(Dynamics& m, std::vector<double> y0) : m_(m), y0_(std::move(y0)) {}
+  int state_size() const override { return m_.state_size(); }
+  std::vector<double> initial_state() const override { return y0_; }
+  bool rhs(const double* y, double* ydot) override { return m_.rhs(y, ydot); }
+  bool jacobian(const double* y, double* jac) override { return m_.jacobian(y, jac); }
+  std::optional<SampleValues> sample(const double* y) override { return m_.sample(y); }
+  double normal_velocity(const double* y, const double* ydot) override {
+    return m_.normal_velocity(y, ydot);
+  }
+  bool counts_for_outcome() const override { return m_.counts_for_outcome(); }
+  long rhs_evaluations() const override { return m_.rhs_evaluations(); }
+
+ private:
+  Dynamics& m_;
+  std::vector<double> y0_;
+};
+
+// A DriverResult of one state (the solve's last), with its one sample as the history.
+DriverResult single_state(Dynamics& m, const std::vector<double>& y, Outcome outcome,
+                          const std::string& note) {
+  DriverResult d;
+  d.outcome = outcome;
+  d.state = y;
+  d.note = note;
+  d.rhs_evaluations = m.rhs_evaluations();
+  if (const std::optional<SampleValues> v = m.sample(y.data())) {
+    std::vector<double> ydot(y.size());
+    History& h = d.history;
+    h.t = {0.0}, h.area = {v->area}, h.volume = {v->volume}, h.length = {v->length};
+    h.axial_length = {v->axial_length}, h.velocity = {v->velocity};
+    h.pressure_drop = {v->pressure_drop};
+    h.normal_velocity = {m.rhs(y.data(), ydot.data()) ? m.normal_velocity(y.data(), ydot.data())
+                                                      : NAN};
+  } else {
+    d.outcome = Outcome::Diverged;
+  }
+  return d;
+}
+
+}  // namespace
+
+DriverResult steady_drive(Dynamics& m, const Integration& how, const RunControl& control,
+                          const std::string& scene_json, const std::vector<double>& y0,
+                          const std::string& first_guess, SteadySolveReport& report,
+                          const SteadySolveOptions& o) {
+  const auto start = Clock::now();
+  report = {};
+  report.first_guess = first_guess;
+  report.stability_threshold = 1e-3;
+  report.solve = solve_steady(m, y0, o);
+  const SteadySolveResult& s = report.solve;
+  auto timed = [&](DriverResult d) {
+    d.wall_seconds = seconds_since(start);
+    return d;
+  };
+  if (!s.converged) return timed(single_state(m, s.state, Outcome::Diverged, "steady solve: " + s.note));
+  if (!(s.stability.rightmost <= report.stability_threshold)) {
+    char note[240];
+    std::snprintf(note, sizeof note,
+                  "steady solve: an equilibrium that time stepping leaves (rightmost eigenvalue "
+                  "%.3g V/ell; %s); run without --steady for the state the flow reaches",
+                  s.stability.rightmost, s.stability.note.c_str());
+    return timed(single_state(m, s.state, Outcome::UnstableEquilibrium, note));
+  }
+  // Verification: the time stepper from the solution, perturbed along the least stable mode.
+  report.perturbation = 1e-4;
+  std::vector<double> yv = s.state;
+  for (std::size_t i = 0; i < yv.size() && i < s.stability.least_stable_mode.size(); ++i)
+    yv[i] += report.perturbation * s.stability.least_stable_mode[i];
+  StartingAt from(m, yv);
+  Integration hv = how;
+  hv.t_end = control.criteria.steady_window + 2.0 * control.sample_interval;
+  hv.restart_steps = 0;  // no checkpoints: a verification run is redone, not resumed
+  DriverResult d = drive(from, hv, control, scene_json);
+  report.verification = std::string(outcome_name(d.outcome));
+  report.verification_residual = d.steady_residual;
+  double moved = 0.0;
+  for (std::size_t i = 0; i < d.state.size(); ++i)
+    moved = std::max(moved, std::abs(d.state[i] - s.state[i]));
+  report.verification_displacement = moved;
+  if (d.outcome == Outcome::Steady && moved <= 2.0 * report.perturbation) {
+    report.stable = true;
+  } else if (moved > 2.0 * report.perturbation) {
+    d.outcome = Outcome::UnstableEquilibrium;
+    d.note = "steady solve: the verification run left the solution (it moved " +
+             std::to_string(moved) + " ell from a perturbation of 1e-4)";
+  } else {
+    d.note = "steady solve: the verification run was not steady by the run's criterion";
+  }
+  return timed(std::move(d));
+}
+
+DriverResult drive_scene(Dynamics& m, const Integration& how, const RunControl& control,
+                         const Scene& s, const Checkpoint* from,
+                         std::optional<SteadySolveReport>& report) {
+  if (!s.steady_solve) return drive(m, how, control, scene_to_json(s), from);
+  SteadySolveOptions o;
+  o.progress = control.progress;
+  report.emplace();
+  if (!control.first_guess.empty())
+    return steady_drive(m, how, control, scene_to_json(s), control.first_guess,
+                        control.first_guess_name, *report, o);
+  // No first guess: a short time-stepped run, which also puts the solve on the branch the flow
+  // reaches (from the initial sphere at small Ca, where the membrane is stiff, pseudo-transient
+  // continuation alone wandered: a/R = 0.9, Ca = 0.01, 80 steps without converging).
+  Integration pre = how;
+  pre.t_end = kFirstGuessTime;
+  pre.restart_steps = 0;
+  RunControl quiet = control;
+  quiet.folder.clear();
+  quiet.snapshot_interval = 0.0;
+  const DriverResult d = drive(m, pre, quiet, scene_to_json(s));
+  if (d.outcome == Outcome::Diverged)
+    return single_state(m, d.state, Outcome::Diverged, "steady solve: the first-guess run " + d.note);
+  char name[120];
+  std::snprintf(name, sizeof name, "the time-stepped state at t = %.3g (%s, %.1f s)", d.time,
+                std::string(outcome_name(d.outcome)).c_str(), d.wall_seconds);
+  return steady_drive(m, how, control, scene_to_json(s), d.state, name, *report, o);
+}
+
+}  // namespace capsule::common

@@ -1,0 +1,69 @@
+#pragma once
+// The steady solver of the pore scenes (DESIGN section 12, `capsule run --steady`): the
+// steady shape solved for directly instead of time-stepped to.
+//
+// Equations. The motion conserves the volume and the centroid (capsule frame, eq. 2.16),
+// so the steady states of dy/dt form a family and dy/dt has identically zero directions.
+// The solver works on G(y) = dy/dt + drift(y), the model's drift relaxing the volume to its
+// initial value and the centroid to the origin at unit rate (Dynamics::steady_drift): G = 0
+// exactly when the shape does not move, has the initial volume and its centroid at the
+// origin. The capsule velocity is the frame's (the centroid velocity the model subtracts).
+//
+// Method: pseudo-transient continuation (Kelley & Keyes 1998, SIAM J. Numer. Anal. 35,
+// 508), one Newton step per pseudo-time step,
+//   (I / dtau - J) d = G(y),  y <- y + d,  dtau <- dtau ||G_old|| / ||G_new|| (SER),
+// which follows the flow where the state is far from steady (small dtau: implicit Euler)
+// and is Newton near it (dtau -> infinity). J d by difference quotients of G (Newton-
+// Krylov: SUNDIALS' GMRES); preconditioner the LU of s I - J_p, J_p the model's own
+// Jacobian (exact axisym, the free-space operator in 3D) plus the drift's, s = max(1/dtau,
+// shift_min). A step that fails (state outside the fluid, residual grown 4-fold) is retried
+// with dtau / 4.
+//
+// Newton does not care about stability. Stability: the eigenvalues of J_p nearest zero
+// (shift-invert Arnoldi, Spectra), the rigid motions that are neutral by symmetry left out
+// (Dynamics::neutral_modes); then a verification run (steady_drive).
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "common/driver.hpp"
+#include "common/scene.hpp"
+
+namespace capsule::common {
+
+struct SteadySolveOptions {
+  double tolerance = 1e-7;  // max |G| over the state components, in V
+  int max_steps = 80;       // pseudo-time steps
+  double dtau0 = 0.5;       // first pseudo-time step, ell / V
+  double dtau_max = 1e8;
+  double shift_min = 1e-2;  // preconditioner s >= shift_min (J_p may be singular)
+  double forcing = 1e-2;    // GMRES: ||residual|| <= forcing ||G||
+  int krylov_max = 60;
+  std::function<void(const std::string&)> progress;
+};
+
+/// Solves G(y) = 0 from y0. The model must provide steady_drift.
+SteadySolveResult solve_steady(Dynamics& m, const std::vector<double>& y0,
+                               const SteadySolveOptions& o = {});
+
+/// `--steady`: solve from y0 (name: the first guess), check stability, verify by a BDF run
+/// of `verify_time` from the solution. The DriverResult is the verification run's (its history,
+/// final state, outcome: steady when verified), or the solve's failure (outcome diverged, with
+/// the reason in the note), or unstable_equilibrium (the state time stepping leaves).
+DriverResult steady_drive(Dynamics& m, const Integration& how, const RunControl& control,
+                          const std::string& scene_json, const std::vector<double>& y0,
+                          const std::string& first_guess, SteadySolveReport& report,
+                          const SteadySolveOptions& o = {});
+
+/// Time-stepped before a steady solve that has no first guess, in ell / V.
+inline constexpr double kFirstGuessTime = 2.0;
+
+/// What a model's run calls: drive() (time stepping, or resuming `from`), or for a scene
+/// with steady_solve steady_drive() from control.first_guess, or else from the state a BDF
+/// run reaches at kFirstGuessTime; its report into `report`.
+DriverResult drive_scene(Dynamics& m, const Integration& how, const RunControl& control,
+                         const Scene& s, const Checkpoint* from,
+                         std::optional<SteadySolveReport>& report);
+
+}  // namespace capsule::common

@@ -1,0 +1,83 @@
+// `capsule run --steady` (common/steady_solve.hpp): the steady shape solved for directly must
+// be the one time stepping reaches (the t = 30 states of data/long_runs.csv), verified by its
+// stability check and verification run. (Not yet here: a/R = 0.7, Ca = 0.01, where the solve
+// does not converge, and a test that an unstable equilibrium is not reported: see README.)
+
+#include <gtest/gtest.h>
+
+#include "axisym/run.hpp"
+#include "common/steady_solve.hpp"
+#include "compare/first_guess.hpp"
+#include "support.hpp"
+#include "threed/run.hpp"
+
+using namespace capsule;
+using capsule::testing::CsvTable;
+using capsule::testing::read_reference_table;
+
+namespace {
+
+common::Scene long_run_scene(const CsvTable& t, std::size_t i) {
+  common::Scene s;
+  s.model = t.text("model", i) == "3d" ? common::ModelKind::ThreeD : common::ModelKind::Axisym;
+  s.mesh = static_cast<int>(t.number("mesh", i));
+  s.size_ratio = t.number("size_ratio", i);
+  s.ca = t.number("ca", i);
+  s.threads = 2;
+  s.steady_solve = true;
+  s.quiet = true;
+  return s;
+}
+
+void expect_verified(const common::RunResult& r) {
+  ASSERT_EQ(r.outcome, common::Outcome::Steady) << r.note;
+  ASSERT_TRUE(r.steady_solve.has_value());
+  const common::SteadySolveReport& p = *r.steady_solve;
+  EXPECT_TRUE(p.solve.converged);
+  EXPECT_LT(p.solve.residual, 1e-7);
+  EXPECT_LT(p.solve.stability.rightmost, 0.0);
+  EXPECT_TRUE(p.stable);
+  EXPECT_EQ(p.verification, "steady");
+}
+
+}  // namespace
+
+TEST(SteadySolve, AxisymEqualsTheLongRun) {
+  // a/R = 0.9, Ca = 0.01 (first guess: BDF to t = 2). Measured: L, L_a, v within 2e-5 of the
+  // t = 30 run, 3.4 s. (a/R = 0.7 does not converge yet: pseudo-time steps from the t = 2
+  // state raise the residual from 1.2e-2 to 3e-2 and it stalls there.)
+  const CsvTable t = read_reference_table("long_runs.csv");
+  for (std::size_t i = 0; i < t.rows(); ++i) {
+    if (t.text("model", i) != "axisym" || t.number("size_ratio", i) < 0.8) continue;
+    const common::Scene s = long_run_scene(t, i);
+    const common::RunResult r = axisym::run(s);
+    expect_verified(r);
+    EXPECT_NEAR(r.metrics.length / t.number("length", i), 1.0, 2e-4) << s.size_ratio;
+    EXPECT_NEAR(r.metrics.axial_length / t.number("axial_length", i), 1.0, 2e-4) << s.size_ratio;
+    EXPECT_NEAR(r.velocity / t.number("velocity", i), 1.0, 2e-4) << s.size_ratio;
+  }
+}
+
+TEST(SteadySolve, ThreeDFromTheAxisymmetricShapeEqualsTheLongRun) {
+  // 3D level 2, a/R = 0.8, Ca = 0.02 (no compression zone), first guess the axisymmetric
+  // steady shape mapped onto the 3D mesh. Measured: v within 1e-5 of the t = 30 run, L and
+  // L_a within 1e-3 (they are read off the yz cut of the mesh, which moves by 1e-3 from one
+  // sample to the next of a steady run: 1.368725, 1.369448, 1.368669); solve 6 s, stability
+  // check 35 s (slowest modes -0.041, -0.054: why time stepping needs t = 5), verification 4 s.
+  const CsvTable t = read_reference_table("long_runs.csv");
+  for (std::size_t i = 0; i < t.rows(); ++i) {
+    if (t.text("model", i) != "3d") continue;
+    const common::Scene s = long_run_scene(t, i);
+    const compare::FirstGuess g = compare::axisym_first_guess(s);
+    ASSERT_FALSE(g.state.empty());
+    common::RunControl c;
+    c.first_guess = g.state;
+    c.first_guess_name = g.name;
+    const common::RunResult r = threed::run(s, c);
+    expect_verified(r);
+    EXPECT_EQ(r.steady_solve->first_guess, g.name);
+    EXPECT_NEAR(r.metrics.length / t.number("length", i), 1.0, 2e-3);
+    EXPECT_NEAR(r.metrics.axial_length / t.number("axial_length", i), 1.0, 2e-3);
+    EXPECT_NEAR(r.velocity / t.number("velocity", i), 1.0, 1e-4);
+  }
+}
