@@ -57,9 +57,9 @@ struct FoldReport {
 /// The stability of a steady state: eigenvalues of J_p nearest zero (rightmost first).
 struct SteadyStability {
   std::vector<std::complex<double>> eigenvalues;
-  double rightmost = NAN;                  // largest real part among them
+  double rightmost = NAN;                 // largest real part among them
   std::vector<double> least_stable_mode;  // its eigenvector (real part, max |.| = 1)
-  std::string note;                        // what was computed, or why not
+  std::string note;                       // what was computed, or why not
 };
 
 struct SteadySolveResult {

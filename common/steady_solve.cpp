@@ -4,8 +4,8 @@
 #include <sundials/sundials_context.h>
 #include <sunlinsol/sunlinsol_spgmr.h>
 
-#include <Eigen/Dense>
 #include <Spectra/GenEigsSolver.h>
+#include <Eigen/Dense>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -248,81 +248,134 @@ SteadyStability stability(KrylovStep& k, const VectorXd& y, const VectorXd& g,
 
 }  // namespace
 
-SteadySolveResult solve_steady(Dynamics& m, const std::vector<double>& y0,
-                               const SteadySolveOptions& o) {
-  const auto start = Clock::now();
-  const long rhs_before = m.rhs_evaluations();
-  const int n = m.state_size();
-  VectorXd y = Eigen::Map<const VectorXd>(y0.data(), n), gy, yn, gn, d;
-  SteadyResidual g(m, y);
-  KrylovStep krylov(g, n, o.krylov_max);
-  SteadySolveResult r;
-  Eigen::MatrixXd jp;
-  auto finish = [&](bool converged, const std::string& note) {
-    r.converged = converged, r.note = note;
-    r.state.assign(y.data(), y.data() + n);
-    r.residual = gy.size() ? gy.cwiseAbs().maxCoeff() : NAN;
-    VectorXd ydot(n);
-    r.shape_residual =
-        m.rhs(y.data(), ydot.data()) ? m.normal_velocity(y.data(), ydot.data()) : NAN;
-    r.linear_iterations = krylov.iterations();
-    if (converged) {
-      if (krylov.shift() != 1.0) krylov.factor(jp, 1.0), ++r.factorizations;
-      r.stability = stability(krylov, y, gy, m.neutral_modes(y.data()));
+namespace {
+
+// One solve: the pseudo-time loop of solve_steady and what it keeps between steps.
+class SteadySolver {
+ public:
+  SteadySolver(Dynamics& m, const std::vector<double>& y0, const SteadySolveOptions& o)
+      : m_(m),
+        o_(o),
+        n_(m.state_size()),
+        rhs_before_(m.rhs_evaluations()),
+        y_(Eigen::Map<const VectorXd>(y0.data(), n_)),
+        g_(m, y_),
+        krylov_(g_, n_, o.krylov_max) {}
+
+  SteadySolveResult run() {
+    if (!g_(y_, gy_)) return finish(false, "the first guess is outside the fluid (or no drift)");
+    for (;;) {
+      const double res = gy_.cwiseAbs().maxCoeff();
+      progress(res);
+      if (res <= o_.tolerance) return finish(true, "converged");
+      if (r_.pseudo_steps >= o_.max_steps) {
+        char note[160];
+        std::snprintf(note, sizeof note,
+                      "no convergence in %d pseudo-time steps (residual %.2e > %.1e)", o_.max_steps,
+                      res, o_.tolerance);
+        return finish(false, note);
+      }
+      if (dtau_ < 1e-6)
+        return finish(false, "pseudo-time step below 1e-6: no path to a steady state");
+      if (!precondition()) return finish(false, "the model Jacobian failed");
+      step();
     }
-    r.rhs_evaluations = m.rhs_evaluations() - rhs_before;
-    r.wall_seconds = seconds_since(start);
-    return r;
-  };
-  if (!g(y, gy)) return finish(false, "the first guess is outside the fluid (or no steady drift)");
-  double dtau = o.dtau0;
-  bool fresh = false;  // J_p evaluated at the current state
-  for (;;) {
-    const double res = gy.cwiseAbs().maxCoeff();
-    if (o.progress) {
-      char line[200];
-      std::snprintf(line, sizeof line,
-                    "steady: step %d, residual %.2e, dtau %.2e, %d GMRES iterations, %.0f s",
-                    r.pseudo_steps, res, dtau, krylov.iterations(), seconds_since(start));
-      o.progress(line);
+  }
+
+ private:
+  // The preconditioner for this step: J_p again when the last GMRES solve needed many
+  // iterations (at 3D level 3 a J_p and its LU cost 15 s, a GMRES iteration 0.34 s), a new
+  // LU when the shift moved by more than 3x.
+  bool precondition() {
+    const double shift = std::max(1.0 / dtau_, o_.shift_min);
+    if (jp_.size() == 0 || (!fresh_ && krylov_.last_iterations() > o_.krylov_max / 2)) {
+      if (!g_.preconditioner_matrix(y_, jp_)) return false;
+      ++r_.jacobians, fresh_ = true;
+      krylov_.factor(jp_, shift), ++r_.factorizations;
+    } else if (shift > 3.0 * krylov_.shift() || shift < krylov_.shift() / 3.0) {
+      krylov_.factor(jp_, shift), ++r_.factorizations;
     }
-    if (res <= o.tolerance) return finish(true, "converged");
-    if (r.pseudo_steps >= o.max_steps) {
-      char note[160];
-      std::snprintf(note, sizeof note,
-                    "no convergence in %d pseudo-time steps (residual %.2e > %.1e)", o.max_steps,
-                    res, o.tolerance);
-      return finish(false, note);
-    }
-    if (dtau < 1e-6) return finish(false, "pseudo-time step below 1e-6: no path to a steady state");
-    const double shift = std::max(1.0 / dtau, o.shift_min);
-    if (jp.size() == 0 || (!fresh && krylov.last_iterations() > o.krylov_max / 3)) {
-      if (!g.preconditioner_matrix(y, jp)) return finish(false, "the model Jacobian failed");
-      ++r.jacobians, fresh = true;
-      krylov.factor(jp, shift), ++r.factorizations;
-    } else if (shift > 3.0 * krylov.shift() || shift < krylov.shift() / 3.0) {
-      krylov.factor(jp, shift), ++r.factorizations;
-    }
-    const bool solved = krylov.solve(y, gy, dtau, o.forcing * gy.norm(), d);
+    return true;
+  }
+
+  // One pseudo-time step, or its rejection (a stale preconditioner is renewed first, then
+  // the step shortened).
+  void step() {
+    const bool solved = krylov_.solve(y_, gy_, dtau_, o_.forcing * gy_.norm(), d_);
     bool accepted = false;
     if (solved) {
-      yn = y + d;
-      accepted = g(yn, gn) && gn.norm() <= 4.0 * gy.norm();
+      yn_ = y_ + d_;
+      accepted = g_(yn_, gn_) && gn_.norm() <= 4.0 * gy_.norm();
     }
     if (!accepted) {
-      ++r.rejected_steps;
-      if (!solved && !fresh) {
-        jp.resize(0, 0);  // a stale preconditioner first; then a shorter step
-        continue;
-      }
-      dtau /= 4.0;
-      continue;
+      ++r_.rejected_steps;
+      if (!solved && !fresh_)
+        jp_.resize(0, 0);
+      else
+        dtau_ /= 4.0;
+      return;
     }
-    ++r.pseudo_steps;
-    dtau = std::min(o.dtau_max, dtau * std::min(10.0, gy.norm() / gn.norm()));  // SER
-    y.swap(yn), gy.swap(gn);
-    fresh = false;
+    ++r_.pseudo_steps;
+    // SER, but an accepted step never shortens the next one: where the residual grows along
+    // the flow itself (a/R = 0.7, Ca = 0.01: a rear dimple forming after t = 2), plain SER
+    // shrank dtau step by step and the solve crawled along the transient.
+    dtau_ = std::min(o_.dtau_max, dtau_ * std::clamp(gy_.norm() / gn_.norm(), 1.5, 10.0));
+    y_.swap(yn_), gy_.swap(gn_);
+    fresh_ = false;
   }
+
+  void progress(double res) const {
+    if (!o_.progress) return;
+    char line[200];
+    std::snprintf(line, sizeof line,
+                  "steady: step %d, residual %.2e, dtau %.2e, %d GMRES iterations, %.0f s",
+                  r_.pseudo_steps, res, dtau_, krylov_.iterations(), seconds_since(start_));
+    o_.progress(line);
+  }
+
+  SteadySolveResult finish(bool converged, const std::string& note) {
+    r_.converged = converged, r_.note = note;
+    r_.state.assign(y_.data(), y_.data() + n_);
+    r_.residual = gy_.size() ? gy_.cwiseAbs().maxCoeff() : NAN;
+    VectorXd ydot(n_);
+    r_.shape_residual =
+        m_.rhs(y_.data(), ydot.data()) ? m_.normal_velocity(y_.data(), ydot.data()) : NAN;
+    r_.linear_iterations = krylov_.iterations();
+    if (converged) {
+      // A first guess that is already converged has no preconditioner yet.
+      if (jp_.size() == 0 && g_.preconditioner_matrix(y_, jp_)) ++r_.jacobians;
+      if (jp_.size() == 0) {
+        r_.stability.note = "the model Jacobian failed at the solution";
+      } else {
+        if (krylov_.shift() != 1.0 || r_.factorizations == 0)
+          krylov_.factor(jp_, 1.0), ++r_.factorizations;
+        r_.stability = stability(krylov_, y_, gy_, m_.neutral_modes(y_.data()));
+      }
+    }
+    r_.rhs_evaluations = m_.rhs_evaluations() - rhs_before_;
+    r_.wall_seconds = seconds_since(start_);
+    return r_;
+  }
+
+  Dynamics& m_;
+  const SteadySolveOptions& o_;
+  const int n_;
+  const long rhs_before_;
+  const Clock::time_point start_ = Clock::now();
+  VectorXd y_, gy_, yn_, gn_, d_;
+  SteadyResidual g_;
+  KrylovStep krylov_;
+  Eigen::MatrixXd jp_;
+  SteadySolveResult r_;
+  double dtau_ = o_.dtau0;
+  bool fresh_ = false;  // J_p evaluated at the current state
+};
+
+}  // namespace
+
+SteadySolveResult solve_steady(Dynamics& m, const std::vector<double>& y0,
+                               const SteadySolveOptions& o) {
+  return SteadySolver(m, y0, o).run();
 }
 
 namespace {
@@ -385,7 +438,8 @@ DriverResult steady_drive(Dynamics& m, const Integration& how, const RunControl&
     d.wall_seconds = seconds_since(start);
     return d;
   };
-  if (!s.converged) return timed(single_state(m, s.state, Outcome::Diverged, "steady solve: " + s.note));
+  if (!s.converged)
+    return timed(single_state(m, s.state, Outcome::Diverged, "steady solve: " + s.note));
   if (!(s.stability.rightmost <= report.stability_threshold)) {
     char note[240];
     std::snprintf(note, sizeof note,
@@ -443,7 +497,8 @@ DriverResult drive_scene(Dynamics& m, const Integration& how, const RunControl& 
   quiet.snapshot_interval = 0.0;
   const DriverResult d = drive(m, pre, quiet, scene_to_json(s));
   if (d.outcome == Outcome::Diverged)
-    return single_state(m, d.state, Outcome::Diverged, "steady solve: the first-guess run " + d.note);
+    return single_state(m, d.state, Outcome::Diverged,
+                        "steady solve: the first-guess run " + d.note);
   char name[120];
   std::snprintf(name, sizeof name, "the time-stepped state at t = %.3g (%s, %.1f s)", d.time,
                 std::string(outcome_name(d.outcome)).c_str(), d.wall_seconds);

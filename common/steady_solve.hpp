@@ -33,7 +33,7 @@
 namespace capsule::common {
 
 struct SteadySolveOptions {
-  double tolerance = 1e-7;  // max |G| over the state components, in V
+  double tolerance = 1e-6;  // max |G| over the state components, in V (time stepping: 3e-4)
   int max_steps = 80;       // pseudo-time steps
   double dtau0 = 0.5;       // first pseudo-time step, ell / V
   double dtau_max = 1e8;

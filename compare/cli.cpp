@@ -70,7 +70,8 @@ void add_scene_options(CLI::App* app, RawScene& raw, const std::vector<std::stri
     if (!keys.empty() && std::find(keys.begin(), keys.end(), f.key) == keys.end()) continue;
     if (f.kind == ValueKind::Flag) {
       std::string& value = raw.values[f.key];
-      app->add_flag_callback(f.flag, [&value] { value = "true"; }, f.help);
+      app->add_flag_callback(
+          f.flag, [&value] { value = "true"; }, f.help);
       continue;
     }
     const char* type = f.kind == ValueKind::Name     ? "NAME"

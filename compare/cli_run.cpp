@@ -19,8 +19,8 @@
 #include "common/run_folder.hpp"
 #include "compare/case_file.hpp"
 #include "compare/cli.hpp"
-#include "compare/first_guess.hpp"
 #include "compare/commands.hpp"
+#include "compare/first_guess.hpp"
 #include "compare/run_checks.hpp"
 #include "threed/run.hpp"
 
@@ -176,7 +176,8 @@ class RunCommand final : public Subcommand {
     control.folder = out;
     control.restart_steps = restart_steps_;
     control.kill_after_checkpoints = kill_after_;
-    if (s.steady_solve && s.model == common::ModelKind::ThreeD && s.pore == common::PoreKind::Circle) {
+    if (s.steady_solve && s.model == common::ModelKind::ThreeD &&
+        s.pore == common::PoreKind::Circle) {
       const FirstGuess g = axisym_first_guess(s);
       control.first_guess = g.state;
       control.first_guess_name = g.state.empty() ? "" : g.name;

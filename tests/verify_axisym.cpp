@@ -190,7 +190,9 @@ TEST(AxisymSteady, ShapeCriterionStopsWhereTheLongRunArrives) {
     const double la = t.number("axial_length", i);
     EXPECT_LT(std::abs(r.metrics.axial_length / la - 1.0),
               std::abs(area.metrics.axial_length / la - 1.0));
-    if (s.size_ratio < 0.8) EXPECT_GT(area.metrics.axial_length / la - 1.0, 0.01);
+    if (s.size_ratio < 0.8) {
+      EXPECT_GT(area.metrics.axial_length / la - 1.0, 0.01);
+    }
   }
 }
 
