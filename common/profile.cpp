@@ -107,4 +107,17 @@ double profile_distance(const Profile& a, const Profile& b) {
   return worst;
 }
 
+double profile_distance_outside(const Profile& a, const Profile& b,
+                                const std::vector<Interval>& skip_z) {
+  Profile kept;
+  for (int i = 0; i < a.size(); ++i) {
+    const bool skipped = std::any_of(skip_z.begin(), skip_z.end(), [&](const Interval& z) {
+      return a.z[i] >= z.lo && a.z[i] <= z.hi;
+    });
+    if (skipped) continue;
+    kept.y.push_back(a.y[i]), kept.z.push_back(a.z[i]);
+  }
+  return kept.y.empty() ? NAN : profile_distance(kept, b);
+}
+
 }  // namespace capsule::common

@@ -43,5 +43,10 @@ double revolved_volume(const Profile& p);
 
 /// Largest distance from a point of `a` to the polyline through the points of `b`.
 double profile_distance(const Profile& a, const Profile& b);
+/// The same over the points of `a` whose z lies outside every interval of `skip_z` (NaN when
+/// none does): e.g. the taut part, outside the compression zone where the 3D plain membrane
+/// folds and the two models need not coincide (the reference paper's section 3.1).
+double profile_distance_outside(const Profile& a, const Profile& b,
+                                const std::vector<Interval>& skip_z);
 
 }  // namespace capsule::common

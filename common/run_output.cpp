@@ -43,6 +43,7 @@ nlohmann::json steady_solve_json(const SteadySolveReport& p) {
           {"stability",
            {{"rightmost_eigenvalue", number(s.stability.rightmost)},
             {"threshold", p.stability_threshold},
+            {"marginal", p.marginal},
             {"eigenvalues_re_im", ev},
             {"note", s.stability.note}}},
           {"verification",

@@ -86,8 +86,14 @@ struct SteadySolveReport {
   double verification_residual = NAN;
   double verification_displacement = NAN;  // max |y(end) - y*| over the state
   bool stable = false;
-  /// At or below this rightmost eigenvalue (in V / ell) the state counts as stable.
+  /// Above this rightmost eigenvalue (in V / ell) the state is an unstable equilibrium.
+  /// Between 0 and it the state is `marginal`: such a mode (e-folding over more than
+  /// 1 / threshold time units) does not move the shape by the run's criterion within its
+  /// window, and its sign is within the discretisation error (the slow pair of 3D a/R 0.8,
+  /// Ca 0.02: -0.041, -0.054 at level 2, +0.028, -0.0008 at level 3): the verification run
+  /// decides.
   double stability_threshold = 0;
+  bool marginal = false;
 };
 
 struct RunResult {

@@ -431,7 +431,7 @@ DriverResult steady_drive(Dynamics& m, const Integration& how, const RunControl&
   const auto start = Clock::now();
   report = {};
   report.first_guess = first_guess;
-  report.stability_threshold = 1e-3;
+  report.stability_threshold = kMarginalRate;
   report.solve = solve_steady(m, y0, o);
   const SteadySolveResult& s = report.solve;
   auto timed = [&](DriverResult d) {
@@ -448,6 +448,7 @@ DriverResult steady_drive(Dynamics& m, const Integration& how, const RunControl&
                   s.stability.rightmost, s.stability.note.c_str());
     return timed(single_state(m, s.state, Outcome::UnstableEquilibrium, note));
   }
+  report.marginal = s.stability.rightmost > 0.0;
   // Verification: the time stepper from the solution, perturbed along the least stable mode.
   report.perturbation = 1e-4;
   std::vector<double> yv = s.state;

@@ -56,6 +56,9 @@ DriverResult steady_drive(Dynamics& m, const Integration& how, const RunControl&
                           const std::string& first_guess, SteadySolveReport& report,
                           const SteadySolveOptions& o = {});
 
+/// The stability threshold of steady_drive (SteadySolveReport::stability_threshold), V / ell.
+inline constexpr double kMarginalRate = 0.05;
+
 /// Time-stepped before a steady solve that has no first guess, in ell / V.
 inline constexpr double kFirstGuessTime = 2.0;
 

@@ -60,6 +60,12 @@ Agreement agreement(const common::RunResult& ax, const common::RunResult& td) {
   a.tau1_max_difference = td.metrics.tau1_max / ax.metrics.tau1_max - 1.0;
   a.length_difference = td.metrics.length / ax.metrics.length - 1.0;
   a.velocity_difference = td.velocity / ax.velocity - 1.0;
+  a.taut_profile_distance =
+      common::profile_distance_outside(td.profile, ax.profile, ax.metrics.compression_z);
+  const bool both = td.profile.size() > 0 && ax.profile.size() > 0;
+  a.rear_pole_difference = both ? td.profile.z.back() - ax.profile.z.back() : NAN;
+  a.front_pole_difference = both ? td.profile.z.front() - ax.profile.z.front() : NAN;
+  a.pressure_drop_difference = td.pressure_drop / ax.pressure_drop - 1.0;
   return a;
 }
 
@@ -108,6 +114,10 @@ int compare_command(const common::Scene& base, const fs::path& out) {
   j["tau1_max_difference"] = finite_or_null(a.tau1_max_difference);
   j["length_difference"] = finite_or_null(a.length_difference);
   j["velocity_difference"] = finite_or_null(a.velocity_difference);
+  j["taut_profile_distance"] = finite_or_null(a.taut_profile_distance);
+  j["rear_pole_difference"] = finite_or_null(a.rear_pole_difference);
+  j["front_pole_difference"] = finite_or_null(a.front_pole_difference);
+  j["pressure_drop_difference"] = finite_or_null(a.pressure_drop_difference);
   j["wall_seconds"] = {{"axisym", ax.wall_seconds}, {"threed", td.wall_seconds}};
   j["speed_ratio"] = td.wall_seconds / ax.wall_seconds;
   const nlohmann::json sa_json = nlohmann::json::parse(common::summary_json(ax));
@@ -116,22 +126,33 @@ int compare_command(const common::Scene& base, const fs::path& out) {
     j[zone] = {{"axisym", sa_json["metrics"][zone]}, {"threed", s3_json["metrics"][zone]}};
   j["axisym"] = sa_json;
   j["threed"] = s3_json;
-  j["definitions"] = {{"profile_distance",
-                       "largest distance from a 3D yz-profile point to the axisymmetric "
-                       "profile, in ell"},
-                      {"cross_section_deviation",
-                       "RMS of (3D z = 0 cross-section radius - axisymmetric radius "
-                       "at z = 0), in ell"},
-                      {"tau1_max_difference", "tau1_max(3D) / tau1_max(axisym) - 1"},
-                      {"speed_ratio", "3D wall time / axisymmetric wall time"}};
+  j["definitions"] = {
+      {"profile_distance",
+       "largest distance from a 3D yz-profile point to the axisymmetric "
+       "profile, in ell"},
+      {"cross_section_deviation",
+       "RMS of (3D z = 0 cross-section radius - axisymmetric radius "
+       "at z = 0), in ell"},
+      {"taut_profile_distance",
+       "profile_distance over the 3D points outside the axisymmetric "
+       "compression zone (compression_z.axisym), where the reference paper "
+       "says the models coincide; in ell"},
+      {"rear_pole_difference",
+       "z of the rear pole (theta = pi), 3D minus axisym, z from the centroid, "
+       "in ell (front_pole_difference: theta = 0)"},
+      {"pressure_drop_difference", "extra pressure drop (eq. 2.14), 3D / axisym - 1"},
+      {"tau1_max_difference", "tau1_max(3D) / tau1_max(axisym) - 1"},
+      {"speed_ratio", "3D wall time / axisymmetric wall time"}};
   common::write_text_atomic(out / "comparison.json", j.dump(2) + "\n");
   const std::string figures = draw_figures(out);
   std::printf(
-      "axisym %s, 3d %s: profile_distance %.4f, cross_section_deviation %.4f, "
-      "tau1_max_difference %+.4f, speed_ratio %.0f\n%s\nwrote %s\n",
+      "axisym %s, 3d %s: profile_distance %.4f (taut part %.4f), rear pole %+.4f, "
+      "cross_section_deviation %.4f, tau1_max_difference %+.4f, pressure_drop_difference "
+      "%+.4f, speed_ratio %.0f\n%s\nwrote %s\n",
       std::string(common::outcome_name(ax.outcome)).c_str(),
       std::string(common::outcome_name(td.outcome)).c_str(), a.profile_distance,
-      a.cross_section_deviation, a.tau1_max_difference, td.wall_seconds / ax.wall_seconds,
+      a.taut_profile_distance, a.rear_pole_difference, a.cross_section_deviation,
+      a.tau1_max_difference, a.pressure_drop_difference, td.wall_seconds / ax.wall_seconds,
       figures.c_str(), out.string().c_str());
   return 0;
 }

@@ -23,6 +23,11 @@ struct Agreement {
   double axisym_radius_z0 = 0;         // the axisymmetric radius at z = 0
   double tau1_max_difference = 0;      // relative, 3D over axisym minus 1
   double length_difference = 0, velocity_difference = 0;  // relative
+  /// profile_distance over the 3D points outside the axisymmetric compression zone.
+  double taut_profile_distance = 0;
+  /// z of the rear and front poles (theta = pi, 0), 3D minus axisym, z from the centroid.
+  double rear_pole_difference = 0, front_pole_difference = 0;
+  double pressure_drop_difference = 0;  // relative, eq. (2.14)
 };
 Agreement agreement(const common::RunResult& axisym, const common::RunResult& threed);
 

@@ -202,6 +202,20 @@ TEST(Profile, DistanceToItselfAndToShiftedCopies) {
   EXPECT_NEAR(profile_distance(a, front), std::sqrt(2.0), 1e-3);  // rear point to the equator
 }
 
+TEST(Profile, DistanceOutsideSkippedZones) {
+  // A sphere with a bump of height 0.1 on its rear half (z < 0): the whole-profile distance
+  // is the bump; leaving out the rear z range leaves only the front, which coincides.
+  const Profile a = semicircle(1.0, 200);
+  Profile bumped = a;
+  for (int i = 0; i < bumped.size(); ++i)
+    if (bumped.z[i] < -0.2) bumped.y[i] *= 1.1;
+  EXPECT_GT(profile_distance(bumped, a), 0.05);
+  EXPECT_LT(profile_distance_outside(bumped, a, {{-1.1, -0.2}}), 1e-12);
+  // Skipping nothing is the plain distance; skipping everything leaves no point (NaN).
+  EXPECT_DOUBLE_EQ(profile_distance_outside(bumped, a, {}), profile_distance(bumped, a));
+  EXPECT_TRUE(std::isnan(profile_distance_outside(bumped, a, {{-2.0, 2.0}})));
+}
+
 TEST(Profile, RejectsInconsistentColumns) {
   Profile p = semicircle(1.0, 10);
   p.tau2.pop_back();
