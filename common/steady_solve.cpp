@@ -450,7 +450,12 @@ DriverResult steady_drive(Dynamics& m, const Integration& how, const RunControl&
   }
   report.marginal = s.stability.rightmost > 0.0;
   // Verification: the time stepper from the solution, perturbed along the least stable mode.
-  report.perturbation = 1e-4;
+  // Up to 1e-3 ell, above the BDF's own error over the run (a steady 3D level-2 state moved
+  // 1.8e-4 in it), but small enough that the mode's own motion, |lambda| times the
+  // perturbation, stays at 0.3 of the criterion's tolerance (the least stable mode can be
+  // the drift's, at rate 1: axisym a/R 0.7, Ca 0.01).
+  const double rate = std::max(std::abs(s.stability.rightmost), 1e-12);
+  report.perturbation = std::min(1e-3, 0.3 * control.criteria.steady_tol / rate);
   std::vector<double> yv = s.state;
   for (std::size_t i = 0; i < yv.size() && i < s.stability.least_stable_mode.size(); ++i)
     yv[i] += report.perturbation * s.stability.least_stable_mode[i];
@@ -461,16 +466,25 @@ DriverResult steady_drive(Dynamics& m, const Integration& how, const RunControl&
   DriverResult d = drive(from, hv, control, scene_json);
   report.verification = std::string(outcome_name(d.outcome));
   report.verification_residual = d.steady_residual;
-  double moved = 0.0;
-  for (std::size_t i = 0; i < d.state.size(); ++i)
-    moved = std::max(moved, std::abs(d.state[i] - s.state[i]));
+  // The displacement without the neutral motion (the slow rigid rotation about the axis of
+  // the circular pore that the discrete wall leaves and time stepping follows).
+  const int n = m.state_size();
+  VectorXd moved_by =
+      Eigen::Map<const VectorXd>(d.state.data(), n) - Eigen::Map<const VectorXd>(s.state.data(), n);
+  for (const VectorXd& u : neutral_basis(m, Eigen::Map<const VectorXd>(s.state.data(), n)))
+    moved_by -= u.dot(moved_by) * u;
+  const double moved = moved_by.cwiseAbs().maxCoeff();
   report.verification_displacement = moved;
   if (d.outcome == Outcome::Steady && moved <= 2.0 * report.perturbation) {
     report.stable = true;
   } else if (moved > 2.0 * report.perturbation) {
     d.outcome = Outcome::UnstableEquilibrium;
-    d.note = "steady solve: the verification run left the solution (it moved " +
-             std::to_string(moved) + " ell from a perturbation of 1e-4)";
+    char note[200];
+    std::snprintf(note, sizeof note,
+                  "steady solve: the verification run left the solution (it moved %.2e ell from "
+                  "a perturbation of %.0e)",
+                  moved, report.perturbation);
+    d.note = note;
   } else {
     d.note = "steady solve: the verification run was not steady by the run's criterion";
   }

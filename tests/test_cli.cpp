@@ -55,20 +55,20 @@ TEST_P(BadInput, ExitsWithTwoOneLineNothingWritten) {
 
 INSTANTIATE_TEST_SUITE_P(
     Cli, BadInput,
-    ::testing::Values(std::pair{"--ca -1", "--ca"}, std::pair{"--ca 0", "--ca"},
-                      std::pair{"--ca nan", "--ca"}, std::pair{"--ca abc", "--ca"},
-                      std::pair{"--ca inf", "--ca"}, std::pair{"--size-ratio 0", "--size-ratio"},
-                      std::pair{"--size-ratio -0.5", "--size-ratio"},
-                      std::pair{"--size-ratio x1", "--size-ratio"},
-                      std::pair{"--model fluid", "--model"}, std::pair{"--pore square", "--pore"},
-                      std::pair{"--pore hexagon", "--pore"}, std::pair{"--law hooke", "--law"},
-                      std::pair{"--scene shear", "--scene"}, std::pair{"--scene bend", "--scene"},
-                      std::pair{"--mesh 0", "--mesh"}, std::pair{"--mesh 6", "--mesh"},
-                      std::pair{"--mesh 2.5", "--mesh"}, std::pair{"--dt -1", "--dt"},
-                      std::pair{"--t-end 0", "--t-end"},
-                      std::pair{"--model 3d --wall-mesh 0.01", "--wall-mesh"},
-                      std::pair{"--model 3d --mesh 7", "--mesh"},
-                      std::pair{"--resume /nonexistent_capsule_run", "--resume"}));
+    ::testing::Values(
+        std::pair{"--ca -1", "--ca"}, std::pair{"--ca 0", "--ca"}, std::pair{"--ca nan", "--ca"},
+        std::pair{"--ca abc", "--ca"}, std::pair{"--ca inf", "--ca"},
+        std::pair{"--size-ratio 0", "--size-ratio"}, std::pair{"--size-ratio -0.5", "--size-ratio"},
+        std::pair{"--size-ratio x1", "--size-ratio"}, std::pair{"--model fluid", "--model"},
+        std::pair{"--pore square", "--pore"}, std::pair{"--pore hexagon", "--pore"},
+        std::pair{"--law hooke", "--law"}, std::pair{"--scene shear", "--scene"},
+        std::pair{"--scene bend", "--scene"}, std::pair{"--mesh 0", "--mesh"},
+        std::pair{"--mesh 6", "--mesh"}, std::pair{"--mesh 2.5", "--mesh"},
+        std::pair{"--dt -1", "--dt"}, std::pair{"--t-end 0", "--t-end"},
+        std::pair{"--model 3d --wall-mesh 0.01", "--wall-mesh"},
+        std::pair{"--model 3d --mesh 7", "--mesh"},
+        std::pair{"--steady --scene entrance", "--scene"}, std::pair{"--steady --dt 0.01", "--dt"},
+        std::pair{"--resume /nonexistent_capsule_run", "--resume"}));
 
 TEST(Cli, CompareAndPlotRefuseBadInput) {
   for (const char* args :
@@ -77,7 +77,8 @@ TEST(Cli, CompareAndPlotRefuseBadInput) {
         "plot /nonexistent_capsule_folder", "compare --camax --levels 0 --out /proc/x",
         "compare --camax --size-ratios 0.9,2 --out /proc/x", "compare --camax --tol 0.7",
         "camax --bracket 0.05 --out /proc/x", "camax --bracket 0.06,0.05 --out /proc/x",
-        "study stiffness --out /proc/x", "study film --out /proc/x"}) {
+        "study stiffness --out /proc/x", "study film --out /proc/x",
+        "camax --steady --out /proc/x"}) {
     const Result r = capsule(args);
     EXPECT_EQ(r.status, 2) << args << ": " << r.err;
     EXPECT_EQ(lines(r.err), 1) << args << ": " << r.err;
