@@ -268,11 +268,15 @@ class SteadySolver {
       const double res = gy_.cwiseAbs().maxCoeff();
       progress(res);
       if (res <= o_.tolerance) return finish(true, "converged");
-      if (r_.pseudo_steps >= o_.max_steps) {
+      if (r_.pseudo_steps == 0) first_ = res;
+      // Stalled: a third of the steps without a hundredfold fall (the 3D reference case from the
+      // axisymmetric shape: 80 steps, 141 s at level 2, residual 1.3 -> 7e-2 at step 26).
+      const bool stalled = r_.pseudo_steps >= o_.max_steps / 3 && res > 0.01 * first_;
+      if (r_.pseudo_steps >= o_.max_steps || stalled) {
         char note[160];
         std::snprintf(note, sizeof note,
-                      "no convergence in %d pseudo-time steps (residual %.2e > %.1e)", o_.max_steps,
-                      res, o_.tolerance);
+                      "no convergence in %d pseudo-time steps (residual %.2e > %.1e%s)",
+                      r_.pseudo_steps, res, o_.tolerance, stalled ? ", stalled" : "");
         return finish(false, note);
       }
       if (dtau_ < 1e-6)
@@ -368,6 +372,7 @@ class SteadySolver {
   Eigen::MatrixXd jp_;
   SteadySolveResult r_;
   double dtau_ = o_.dtau0;
+  double first_ = 0;    // the residual of the first guess
   bool fresh_ = false;  // J_p evaluated at the current state
 };
 
@@ -491,6 +496,35 @@ DriverResult steady_drive(Dynamics& m, const Integration& how, const RunControl&
   return timed(std::move(d));
 }
 
+namespace {
+
+// The solve from the state a BDF run reaches by t_end (or its outcome, if earlier); `before`
+// says what was tried first, if anything.
+DriverResult solve_from_time_stepping(Dynamics& m, const Integration& how,
+                                      const RunControl& control, const Scene& s, double t_end,
+                                      const std::string& before, SteadySolveReport& report,
+                                      const SteadySolveOptions& o) {
+  Integration pre = how;
+  pre.t_end = t_end;
+  pre.restart_steps = 0;
+  RunControl quiet = control;
+  quiet.folder.clear();
+  quiet.snapshot_interval = 0.0;
+  // The solve polishes what the run reaches: ten times the criterion's tolerance is enough
+  // (the 3D reference case, level 2, hovers at 2-3e-4 from t = 12 on).
+  quiet.criteria.steady_tol *= 10.0;
+  const DriverResult d = drive(m, pre, quiet, scene_to_json(s));
+  if (d.outcome == Outcome::Diverged)
+    return single_state(m, d.state, Outcome::Diverged,
+                        "steady solve: the first-guess run " + d.note);
+  char name[160];
+  std::snprintf(name, sizeof name, "the time-stepped state at t = %.3g (%s, %.1f s)", d.time,
+                std::string(outcome_name(d.outcome)).c_str(), d.wall_seconds);
+  return steady_drive(m, how, control, scene_to_json(s), d.state, before + name, report, o);
+}
+
+}  // namespace
+
 DriverResult drive_scene(Dynamics& m, const Integration& how, const RunControl& control,
                          const Scene& s, const Checkpoint* from,
                          std::optional<SteadySolveReport>& report) {
@@ -498,26 +532,21 @@ DriverResult drive_scene(Dynamics& m, const Integration& how, const RunControl& 
   SteadySolveOptions o;
   o.progress = control.progress;
   report.emplace();
-  if (!control.first_guess.empty())
-    return steady_drive(m, how, control, scene_to_json(s), control.first_guess,
-                        control.first_guess_name, *report, o);
   // No first guess: a short time-stepped run, which also puts the solve on the branch the flow
   // reaches (from the initial sphere at small Ca, where the membrane is stiff, pseudo-transient
   // continuation alone wandered: a/R = 0.9, Ca = 0.01, 80 steps without converging).
-  Integration pre = how;
-  pre.t_end = kFirstGuessTime;
-  pre.restart_steps = 0;
-  RunControl quiet = control;
-  quiet.folder.clear();
-  quiet.snapshot_interval = 0.0;
-  const DriverResult d = drive(m, pre, quiet, scene_to_json(s));
-  if (d.outcome == Outcome::Diverged)
-    return single_state(m, d.state, Outcome::Diverged,
-                        "steady solve: the first-guess run " + d.note);
-  char name[120];
-  std::snprintf(name, sizeof name, "the time-stepped state at t = %.3g (%s, %.1f s)", d.time,
-                std::string(outcome_name(d.outcome)).c_str(), d.wall_seconds);
-  return steady_drive(m, how, control, scene_to_json(s), d.state, name, *report, o);
+  if (control.first_guess.empty())
+    return solve_from_time_stepping(m, how, control, s, kFirstGuessTime, "", *report, o);
+  DriverResult d = steady_drive(m, how, control, scene_to_json(s), control.first_guess,
+                                control.first_guess_name, *report, o);
+  if (report->solve.converged) return d;
+  // The given guess did not lead to a steady state (the 3D plain membrane buckles away from
+  // the axisymmetric shape where it is compressed): time stepping to the run's own outcome,
+  // then the solve from there (3D level 2, a/R 1.1, Ca 0.05: steady at t = 12.1, then 6 steps).
+  const std::string before =
+      "after no convergence from " + control.first_guess_name + " (" + report->solve.note + "): ";
+  if (control.progress) control.progress("steady: " + before + "time stepping to the outcome");
+  return solve_from_time_stepping(m, how, control, s, how.t_end, before, *report, o);
 }
 
 }  // namespace capsule::common
