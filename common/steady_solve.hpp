@@ -13,15 +13,17 @@
 // 508), one Newton step per pseudo-time step,
 //   (I / dtau - J) d = G(y),  y <- y + d,  dtau <- dtau ||G_old|| / ||G_new|| (SER),
 // which follows the flow where the state is far from steady (small dtau: implicit Euler)
-// and is Newton near it (dtau -> infinity). J d by difference quotients of G (Newton-
-// Krylov: SUNDIALS' GMRES); preconditioner the LU of s I - J_p, J_p the model's own
-// Jacobian (exact axisym, the free-space operator in 3D) plus the drift's, s = max(1/dtau,
+// and is Newton near it (dtau -> infinity); an accepted step never shortens the next.
+// J d by difference quotients of G (Newton-Krylov: SUNDIALS' GMRES); preconditioner the LU
+// of s I - J_p, J_p the model's own approximate Jacobian (the boundary-integral operator
+// frozen at the shape; in 3D also without the wall) plus the drift's, s = max(1/dtau,
 // shift_min). A step that fails (state outside the fluid, residual grown 4-fold) is retried
-// with dtau / 4.
+// with dtau / 4. In the circular 3D pore the rigid rotation about the axis is left out of
+// G and its phase pinned (Dynamics::neutral_modes; the discrete wall leaves a slow one).
 //
-// Newton does not care about stability. Stability: the eigenvalues of J_p nearest zero
-// (shift-invert Arnoldi, Spectra), the rigid motions that are neutral by symmetry left out
-// (Dynamics::neutral_modes); then a verification run (steady_drive).
+// Newton does not care about stability. Stability: the dominant eigenvalues of the
+// linearised implicit Euler step (I - J)^-1 with the exact J (Spectra's Arnoldi over GMRES
+// solves); then a verification run (steady_drive).
 
 #include <functional>
 #include <string>
