@@ -69,40 +69,12 @@ Agreement agreement(const common::RunResult& ax, const common::RunResult& td) {
   return a;
 }
 
-int compare_command(const common::Scene& base, const fs::path& out) {
-  common::Scene sa = base, s3 = base;
-  sa.model = common::ModelKind::Axisym, s3.model = common::ModelKind::ThreeD;
-  sa.mesh = 3;  // converged to better than 0.3% in L, v and tau1_max (README refinement study)
-  sa.quiet = s3.quiet = true;
-  auto say = [&](const std::string& line) {
-    if (!base.quiet) std::fprintf(stderr, "compare: %s\n", line.c_str());
-  };
-  auto done = [&](const common::RunResult& r) {
-    char line[96];
-    std::snprintf(line, sizeof line, "  %s at t = %.3g in %.1f s",
-                  std::string(common::outcome_name(r.outcome)).c_str(), r.time, r.wall_seconds);
-    say(line);
-  };
-  say("axisymmetric model, level 3 ...");
-  common::RunControl ca;
-  ca.folder = out / "axisym";
-  const common::RunResult ax = axisym::run(sa, ca);
-  done(ax);
-  say("3D model, level " + std::to_string(s3.mesh) + ", " + std::to_string(s3.threads) +
-      " threads (minutes at level 2) ...");
-  threed::RunControl c3;
-  c3.folder = out / "threed";
-  if (!base.quiet) {
-    s3.quiet = false;
-    c3.progress = [](const std::string& line) { std::fprintf(stderr, "  %s\n", line.c_str()); };
-  }
-  const common::RunResult td = threed::run(s3, c3);
-  done(td);
-  common::write_run(ax, out / "axisym");
-  common::write_run(td, out / "threed");
-  fs::remove(out / "threed" / "checkpoint.h5");
+namespace {
 
-  const Agreement a = agreement(ax, td);
+// comparison.json of a paired run (axisym level sa.mesh, 3D level s3.mesh).
+nlohmann::json comparison_json(const common::Scene& base, const common::Scene& sa,
+                               const common::Scene& s3, const common::RunResult& ax,
+                               const common::RunResult& td, const Agreement& a) {
   nlohmann::json j;
   j["size_ratio"] = base.size_ratio;
   j["ca"] = base.ca;
@@ -143,6 +115,46 @@ int compare_command(const common::Scene& base, const fs::path& out) {
       {"pressure_drop_difference", "extra pressure drop (eq. 2.14), 3D / axisym - 1"},
       {"tau1_max_difference", "tau1_max(3D) / tau1_max(axisym) - 1"},
       {"speed_ratio", "3D wall time / axisymmetric wall time"}};
+  return j;
+}
+
+}  // namespace
+
+int compare_command(const common::Scene& base, const fs::path& out) {
+  common::Scene sa = base, s3 = base;
+  sa.model = common::ModelKind::Axisym, s3.model = common::ModelKind::ThreeD;
+  sa.mesh = 3;  // converged to better than 0.3% in L, v and tau1_max (README refinement study)
+  sa.quiet = s3.quiet = true;
+  auto say = [&](const std::string& line) {
+    if (!base.quiet) std::fprintf(stderr, "compare: %s\n", line.c_str());
+  };
+  auto done = [&](const common::RunResult& r) {
+    char line[96];
+    std::snprintf(line, sizeof line, "  %s at t = %.3g in %.1f s",
+                  std::string(common::outcome_name(r.outcome)).c_str(), r.time, r.wall_seconds);
+    say(line);
+  };
+  say("axisymmetric model, level 3 ...");
+  common::RunControl ca;
+  ca.folder = out / "axisym";
+  const common::RunResult ax = axisym::run(sa, ca);
+  done(ax);
+  say("3D model, level " + std::to_string(s3.mesh) + ", " + std::to_string(s3.threads) +
+      " threads (minutes at level 2) ...");
+  threed::RunControl c3;
+  c3.folder = out / "threed";
+  if (!base.quiet) {
+    s3.quiet = false;
+    c3.progress = [](const std::string& line) { std::fprintf(stderr, "  %s\n", line.c_str()); };
+  }
+  const common::RunResult td = threed::run(s3, c3);
+  done(td);
+  common::write_run(ax, out / "axisym");
+  common::write_run(td, out / "threed");
+  fs::remove(out / "threed" / "checkpoint.h5");
+
+  const Agreement a = agreement(ax, td);
+  const nlohmann::json j = comparison_json(base, sa, s3, ax, td, a);
   common::write_text_atomic(out / "comparison.json", j.dump(2) + "\n");
   const std::string figures = draw_figures(out);
   std::printf(
