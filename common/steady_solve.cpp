@@ -170,14 +170,8 @@ class LinearisedStep {
  public:
   using Scalar = double;
   LinearisedStep(KrylovStep& k, const VectorXd& y, const VectorXd& g, double dtau,
-                 const std::vector<std::vector<double>>& neutral)
-      : k_(k), y_(y), g_(g), dtau_(dtau) {
-    for (const auto& f : neutral) {
-      VectorXd v = Eigen::Map<const VectorXd>(f.data(), y.size());
-      for (const VectorXd& u : neutral_) v -= u.dot(v) * u;
-      if (v.norm() > 0) neutral_.push_back(v.normalized());
-    }
-  }
+                 std::vector<VectorXd> neutral)
+      : k_(k), y_(y), g_(g), dtau_(dtau), neutral_(std::move(neutral)) {}
   Eigen::Index rows() const { return y_.size(); }
   Eigen::Index cols() const { return y_.size(); }
   void perform_op(const double* x, double* out) const {
@@ -206,11 +200,11 @@ class LinearisedStep {
 // The eigenvalues of the linearised motion about y nearest the unstable half-plane (the
 // dominant ones of the implicit Euler step, dtau = 1).
 SteadyStability stability(KrylovStep& k, const VectorXd& y, const VectorXd& g,
-                          const std::vector<std::vector<double>>& neutral) {
+                          const std::vector<VectorXd>& neutral) {
   SteadyStability s;
   const double dtau = 1.0;
   const Eigen::Index n = y.size();
-  LinearisedStep op(k, y, g, dtau, neutral);
+  LinearisedStep op(k, y, g, dtau, neutral);  // neutral: orthonormal (neutral_basis)
   // Only the sign of the rightmost real part matters: a few eigenvalues to 1e-4 (each
   // operation is a GMRES solve, about 25 right-hand sides in 3D).
   const Eigen::Index nev = std::min<Eigen::Index>(3, n - 2), ncv = std::min<Eigen::Index>(10, n);
@@ -353,7 +347,7 @@ class SteadySolver {
       } else {
         if (krylov_.shift() != 1.0 || r_.factorizations == 0)
           krylov_.factor(jp_, 1.0), ++r_.factorizations;
-        r_.stability = stability(krylov_, y_, gy_, m_.neutral_modes(y_.data()));
+        r_.stability = stability(krylov_, y_, gy_, neutral_basis(m_, y_));
       }
     }
     r_.rhs_evaluations = m_.rhs_evaluations() - rhs_before_;
