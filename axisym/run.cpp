@@ -135,6 +135,10 @@ class AxisymDynamics final : public common::Dynamics {
   bool counts_for_outcome() const override {
     return m_.options().scene != SceneKind::Entrance || m_.meridian().z().back() > 1.0;
   }
+  bool set_ca(double ca) override {
+    m_.set_ca(ca);
+    return true;
+  }
   long rhs_evaluations() const override { return m_.rhs_evaluations(); }
   // The steady solve of the pore scene: the volume relaxed to the initial one along its
   // gradient, the centroid to z = 0 by a uniform axial translation.
@@ -211,6 +215,14 @@ common::RunResult run(const common::Scene& s, const RunControl& control,
       (from ? from->wall_seconds : 0.0) +
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return res;
+}
+
+common::SteadyBranch steady_branch_krylov(const common::Scene& s,
+                                          const std::vector<double>& y_start,
+                                          const common::SteadyBranchOptions& o) {
+  Model model(model_options(s));
+  AxisymDynamics dyn(model);
+  return common::continue_steady_branch(dyn, y_start, s.ca, o);
 }
 
 }  // namespace capsule::axisym

@@ -8,6 +8,7 @@
 #include "common/driver.hpp"
 #include "common/run_result.hpp"
 #include "common/scene.hpp"
+#include "common/steady_branch.hpp"
 
 namespace capsule::axisym {
 
@@ -32,5 +33,12 @@ common::RunResult run(const common::Scene& s, const RunControl& control = {},
 
 /// The yz profile and metrics of the model's current shape.
 common::Profile profile_of(const Model& m);
+
+/// The common branch continuation (common/steady_branch.hpp, the one the 3D model uses) on
+/// this model, from the steady state y_start at s.ca: a cross-check of steady_branch
+/// (steady.hpp), which solves the same branch another way.
+common::SteadyBranch steady_branch_krylov(const common::Scene& s,
+                                          const std::vector<double>& y_start,
+                                          const common::SteadyBranchOptions& o = {});
 
 }  // namespace capsule::axisym

@@ -66,6 +66,9 @@ class Dynamics {
   /// Fields along which the model's Jacobian is neutral by a symmetry of the scene (rotation
   /// about the axis of the circular pore): left out of the stability check.
   virtual std::vector<std::vector<double>> neutral_modes(const double* /*y*/) { return {}; }
+  /// Branch continuation (steady_branch.hpp): sets the capillary number of the motion; false
+  /// where the model cannot change it in place.
+  virtual bool set_ca(double /*ca*/) { return false; }
   virtual long rhs_evaluations() const = 0;
 };
 

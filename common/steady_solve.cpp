@@ -1,5 +1,7 @@
 #include "common/steady_solve.hpp"
 
+#include "common/steady_residual.hpp"
+
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
 #include <sunlinsol/sunlinsol_spgmr.h>
@@ -22,60 +24,6 @@ using Eigen::VectorXd;
 double seconds_since(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
-
-// Unit vectors of the neutral modes of the scene at y (orthonormalised).
-std::vector<VectorXd> neutral_basis(Dynamics& m, const VectorXd& y) {
-  std::vector<VectorXd> basis;
-  for (const auto& f : m.neutral_modes(y.data())) {
-    VectorXd v = Eigen::Map<const VectorXd>(f.data(), y.size());
-    for (const VectorXd& u : basis) v -= u.dot(v) * u;
-    if (v.norm() > 0) basis.push_back(v.normalized());
-  }
-  return basis;
-}
-
-// G(y) = dy/dt + drift: false when the state is outside the fluid or the model has no drift.
-// Along a neutral mode (rotation about the axis of the circular pore) the discrete wall
-// leaves a small constant drift (a slow rigid rotation, which the shape criterion of time
-// stepping does not see): G leaves the motion along it out and pins its phase at y0's.
-class SteadyResidual {
- public:
-  SteadyResidual(Dynamics& m, const VectorXd& y0)
-      : m_(m), n_(m.state_size()), drift_(n_), y0_(y0), pins_(neutral_basis(m, y0)) {}
-  bool operator()(const VectorXd& y, VectorXd& g) {
-    g.resize(n_);
-    if (!m_.rhs(y.data(), g.data()) || !m_.steady_drift(y.data(), drift_.data())) return false;
-    for (const VectorXd& u : neutral_basis(m_, y)) g -= u.dot(g) * u;
-    g += drift_;
-    for (const VectorXd& u : pins_) g -= u.dot(y - y0_) * u;
-    return g.allFinite();
-  }
-  /// J_p = the model's Jacobian plus the drift's (difference quotients: the drift is cheap,
-  /// integrals over the surface, no boundary-integral solve).
-  bool preconditioner_matrix(const VectorXd& y, Eigen::MatrixXd& jp) {
-    jp.resize(n_, n_);
-    if (!m_.jacobian(y.data(), jp.data())) return false;
-    if (m_.add_steady_drift_jacobian(y.data(), jp.data())) return jp.allFinite();
-    VectorXd d0(n_), d1(n_), yh = y;
-    if (!m_.steady_drift(y.data(), d0.data())) return false;
-    for (int j = 0; j < n_; ++j) {
-      const double h = 1e-7 * std::max(1.0, std::abs(y[j]));
-      yh[j] = y[j] + h;
-      const bool ok = m_.steady_drift(yh.data(), d1.data());
-      yh[j] = y[j];
-      if (!ok) return false;
-      jp.col(j) += (d1 - d0) / h;
-    }
-    return jp.allFinite();
-  }
-  Dynamics& model() { return m_; }
-
- private:
-  Dynamics& m_;
-  int n_;
-  VectorXd drift_, y0_;
-  std::vector<VectorXd> pins_;
-};
 
 // SUNDIALS' GMRES on (I / dtau - J) d = G, J d by difference quotients of G at y, right-
 // preconditioned by the LU of (s I - J_p).

@@ -7,6 +7,7 @@
 // with runs made by hand.
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
@@ -18,6 +19,7 @@
 #include "compare/cli.hpp"
 #include "compare/commands.hpp"
 #include "compare/figures.hpp"
+#include "compare/first_guess.hpp"
 #include "compare/jobs.hpp"
 #include "threed/run.hpp"
 
@@ -170,7 +172,7 @@ void search(const common::Scene& base, bool threed, const CamaxOptions& o, const
 }
 
 // The second method: the fold of the steady branch, from below the bracket [lo, hi].
-nlohmann::json continuation(const common::Scene& base, double lo, double hi) {
+nlohmann::json axisym_continuation(const common::Scene& base, double lo, double hi) {
   axisym::BranchOptions bo;
   bo.ca_start = 0.85 * lo;
   if (!base.quiet) std::fprintf(stderr, "camax: steady branch from Ca = %.5f ...\n", bo.ca_start);
@@ -191,6 +193,53 @@ nlohmann::json continuation(const common::Scene& base, double lo, double hi) {
   } catch (const std::exception& e) {
     return {{"fold_found", false}, {"error", e.what()}};
   }
+}
+
+// 3D: the branch starts from a verified steady state (`run --steady`, in the circular pore
+// from the axisymmetric shape) at 0.9 lo, so that it is the branch time stepping reaches,
+// then pseudo-arclength continuation on two threads (common/steady_branch.hpp).
+nlohmann::json threed_continuation(const common::Scene& base, double lo, double hi) {
+  const auto start = std::chrono::steady_clock::now();
+  common::Scene s = base;
+  s.ca = 0.9 * lo;
+  s.steady_solve = true;
+  s.threads = 2;
+  s.quiet = true;
+  if (!base.quiet) std::fprintf(stderr, "camax: 3D steady state at Ca = %.5f ...\n", s.ca);
+  threed::RunControl c;
+  if (s.pore == common::PoreKind::Circle) {
+    const FirstGuess g = axisym_first_guess(s);
+    c.first_guess = g.state, c.first_guess_name = g.state.empty() ? "" : g.name;
+  }
+  const common::RunResult first = threed::run(s, c);
+  nlohmann::json j{{"start", {{"ca", s.ca},
+                              {"outcome", std::string(common::outcome_name(first.outcome))},
+                              {"wall_seconds", first.wall_seconds}}}};
+  if (first.outcome != common::Outcome::Steady) {
+    j["fold_found"] = false;
+    j["error"] = "no verified steady state at the starting Ca";
+    return j;
+  }
+  common::SteadyBranchOptions bo;
+  if (!base.quiet)
+    bo.progress = [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); };
+  const common::SteadyBranch b = threed::steady_branch(s, first.state, bo);
+  nlohmann::json pts = nlohmann::json::array();
+  for (const auto& p : b.points)
+    pts.push_back({{"ca", p.ca},
+                   {"length", p.length},
+                   {"velocity", p.velocity},
+                   {"residual", p.residual},
+                   {"newton_iterations", p.newton_iterations},
+                   {"gmres_iterations", p.gmres_iterations}});
+  j["fold_found"] = b.fold_found;
+  j["ca_fold"] = b.fold_found ? nlohmann::json(b.ca_fold) : nlohmann::json();
+  j["fold_in_bracket"] = b.fold_found && b.ca_fold >= lo && b.ca_fold <= hi;
+  j["note"] = b.note;
+  j["branch_seconds"] = b.wall_seconds;
+  j["wall_seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  j["points"] = pts;
+  return j;
 }
 
 }  // namespace
@@ -223,7 +272,9 @@ nlohmann::json camax_search(const common::Scene& given, const CamaxOptions& o,
                    {"ca_unsteady", hi > 0 ? nlohmann::json(hi) : nlohmann::json()},
                    {"probe_seconds", seconds},
                    {"runs", runs}};
-  if (o.continuation && !threed && lo > 0.0) j["continuation"] = continuation(base, lo, hi);
+  if (o.continuation && lo > 0.0)
+    j["continuation"] =
+        threed ? threed_continuation(base, lo, hi) : axisym_continuation(base, lo, hi);
   fs::create_directories(out);
   common::write_text_atomic(out / "camax.json", j.dump(2) + "\n");
   return j;

@@ -1,5 +1,5 @@
 // capsule camax: brackets Ca_max by bisection on run outcomes (DESIGN section 8), and with
-// --continuation (axisym) finds it as the fold of the steady branch.
+// --continuation also finds it as the fold of the steady branch (either model).
 //
 // Sample run:
 //   capsule camax --size-ratio 1.1 --tol 0.02 --continuation --out runs/camax
@@ -24,8 +24,8 @@ class CamaxCommand final : public Subcommand {
                     "--ca); runs already in OUT/probes count first")
         ->type_name("LO,HI");
     app->add_flag("--continuation", continuation_,
-                  "axisym: also locate Ca_max as the fold of the steady branch (Newton, "
-                  "pseudo-arclength; about 1 min at level 3)");
+                  "also locate Ca_max as the fold of the steady branch (Newton, "
+                  "pseudo-arclength; axisym level 3: about 1 min; 3D level 2: minutes)");
   }
 
   int execute() override {
@@ -38,10 +38,6 @@ class CamaxCommand final : public Subcommand {
       return input_error("camax", e);
     common::Scene s;
     if (const auto err = to_scene(raw_, s)) return input_error("camax", err->message());
-    if (continuation_ && s.model == common::ModelKind::ThreeD)
-      return input_error("camax",
-                         "--continuation: given with --model 3d is not allowed; allowed: "
-                         "--continuation with the axisymmetric model");
     const auto t = common::parse_double(tol_);
     if (!t || *t <= 0.0 || *t >= 0.5)
       return input_error("camax",

@@ -97,8 +97,6 @@ INSTANTIATE_TEST_SUITE_P(
         Refusal{"compare --chart --quiet --threads 4", "capsule compare: --threads", "--jobs"},
         Refusal{"compare --chart --quiet --levels 1", "capsule compare: --levels", "--chart"},
         Refusal{"camax --quiet --threads 2", "capsule camax: --threads", "--tol"},
-        Refusal{"camax --quiet --model 3d --continuation", "capsule camax: --continuation",
-                "axisymmetric"},
         // Lists: empty, with an empty item, with a repeated item.
         Refusal{"compare --camax --quiet --levels ''", "capsule compare: --levels", "1..5"},
         Refusal{"compare --camax --quiet --levels 1,1", "capsule compare: --levels", "distinct"},

@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
 #include "axisym/run.hpp"
 #include "axisym/steady.hpp"
 
@@ -33,4 +35,20 @@ TEST(AxisymSteady, BranchFoldIsCaMaxOfTimeStepping) {
   s.quiet = true;
   const common::RunResult r = axisym::run(s);
   EXPECT_NEAR(b.points.front().length / r.metrics.length, 1.0, 2e-3);
+
+  // The common continuation (common/steady_branch.hpp: Newton-Krylov on the drift residual,
+  // the method of `camax --model 3d --continuation`) from the `--steady` state at 0.058: the
+  // same fold, and steady states as tight as its tolerance.
+  s.ca = 0.058;
+  s.steady_solve = true;
+  const common::RunResult start = axisym::run(s);
+  ASSERT_EQ(start.outcome, common::Outcome::Steady);
+  const common::SteadyBranch k = axisym::steady_branch_krylov(s, start.state);
+  ASSERT_TRUE(k.fold_found) << k.note;
+  for (const auto& p : k.points) EXPECT_LE(p.residual, 1e-6) << "Ca = " << p.ca;
+  std::printf("fold: KINSOL %.6f, Newton-Krylov %.6f (%zu points, %.1f s)\n", b.ca_fold,
+              k.ca_fold, k.points.size(), k.wall_seconds);
+  EXPECT_NEAR(k.ca_fold / b.ca_fold, 1.0, 2e-3);
+  EXPECT_NEAR(k.points.front().length / start.metrics.length, 1.0, 2e-3);
 }
+

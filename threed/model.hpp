@@ -62,6 +62,9 @@ class Model {
   const SurfaceMesh& mesh() const { return mesh_; }
   const MembraneFE& membrane() const { return fe_; }
   const ModelOptions& options() const { return o_; }
+  /// The capillary number enters only as the scale of the membrane load (eq. 2.16): nothing
+  /// cached depends on it.
+  void set_ca(double ca) { o_.ca = ca; }
   /// The sphere of radius a, pre-deformed by eq. (2.18) in the pore when a >= 1.
   Points initial_positions() const;
   /// Pore: centroid velocity and extra pressure drop of the last velocities() call.

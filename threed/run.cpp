@@ -120,6 +120,10 @@ class ThreeDDynamics final : public common::Dynamics {
     if (!pore_) v.rowwise() -= centroid_velocity(m, m.x, v).transpose();
     return v.cwiseProduct(node_normals(m, m.x)).rowwise().sum().cwiseAbs().maxCoeff();
   }
+  bool set_ca(double ca) override {
+    m_.set_ca(ca);
+    return true;
+  }
   long rhs_evaluations() const override { return m_.rhs_evaluations(); }
   // The steady solve of the pore scene: relax the volume to the initial shape's along the
   // volume gradient w (flux_weights) and the centroid to the origin by a uniform translation.
@@ -317,6 +321,14 @@ common::RunResult run(const common::Scene& s, const RunControl& control,
       (from ? from->wall_seconds : 0.0) +
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return res;
+}
+
+common::SteadyBranch steady_branch(const common::Scene& s, const std::vector<double>& y_start,
+                                   const common::SteadyBranchOptions& o) {
+  omp_set_num_threads(s.threads);
+  Model model(model_options(s));
+  ThreeDDynamics dyn(model);
+  return common::continue_steady_branch(dyn, y_start, s.ca, o);
 }
 
 }  // namespace capsule::threed

@@ -8,6 +8,7 @@
 #include "common/driver.hpp"
 #include "common/run_result.hpp"
 #include "common/scene.hpp"
+#include "common/steady_branch.hpp"
 #include "threed/model.hpp"
 
 namespace capsule::threed {
@@ -26,5 +27,10 @@ common::IntegrationDefaults integration_defaults(int mesh_level);
 /// passed common::validate.
 common::RunResult run(const common::Scene& s, const RunControl& control = {},
                       const common::Checkpoint* from = nullptr);
+
+/// The steady branch of the pore scene s continued in Ca from the steady state y_start at
+/// s.ca (common/steady_branch.hpp), on s.threads threads.
+common::SteadyBranch steady_branch(const common::Scene& s, const std::vector<double>& y_start,
+                                   const common::SteadyBranchOptions& o = {});
 
 }  // namespace capsule::threed
