@@ -42,6 +42,11 @@ int camax_table_command(const common::Scene& base, const std::vector<double>& ra
 /// (wavelength of the 3D hoop-tension oscillation against the mesh level).
 int study_command(const std::string& name, bool quick, const std::filesystem::path& out);
 
+/// `study convergence` (study_convergence.cpp): the 3D model at levels 2, 3, 4 and a finer
+/// wall against axisym level 4 (quick: 3D levels 1, 2 against axisym level 3 at
+/// a/R = 0.8, Ca = 0.02).
+int convergence_study(bool quick, const std::filesystem::path& out);
+
 /// Runs both models on the circular-pore scene of `base` (axisym at level 3, 3D at
 /// base.mesh); writes axisym/, threed/, comparison.json and the figures into out.
 int compare_command(const common::Scene& base, const std::filesystem::path& out);
