@@ -132,8 +132,7 @@ class BorderedNewton {
     const int flag = SUNLinSolSolve(ls_, nullptr, x_, b_, tol);
     iterations_ += SUNLinSolNumIters(ls_);
     du_ = Eigen::Map<const VectorXd>(N_VGetArrayPointer(x_), m_);
-    return (flag == SUNLS_SUCCESS || flag == SUNLS_RES_REDUCED) && !eval_failed_ &&
-           du_.allFinite();
+    return (flag == SUNLS_SUCCESS || flag == SUNLS_RES_REDUCED) && !eval_failed_ && du_.allFinite();
   }
   static int atimes(void* data, N_Vector v, N_Vector z) {
     auto* self = static_cast<BorderedNewton*>(data);
@@ -152,8 +151,8 @@ class BorderedNewton {
     const Eigen::Map<const VectorXd> rr(N_VGetArrayPointer(r), self->m_);
     Eigen::Map<VectorXd> zz(N_VGetArrayPointer(z), self->m_);
     const VectorXd a = self->lu_.solve(rr.head(n));
-    const double zc = (rr[n] - self->row_.head(n).dot(a)) /
-                      (self->row_[n] - self->row_.head(n).dot(self->agc_));
+    const double zc =
+        (rr[n] - self->row_.head(n).dot(a)) / (self->row_[n] - self->row_.head(n).dot(self->agc_));
     zz.head(n) = a - zc * self->agc_;
     zz[n] = zc;
     return 0;
@@ -206,7 +205,8 @@ class Continuation {
       VectorXd u = u1_;
       u[n_] = ca;
       f_.set_arc(u1_, eca, f_.dot(u - u1_, eca));
-      if (!add_point(u)) return finish("Newton failed at the fixed-Ca start (Ca = " + fmt(ca) + ")");
+      if (!add_point(u))
+        return finish("Newton failed at the fixed-Ca start (Ca = " + fmt(ca) + ")");
     }
     double ds = o_.ds;
     int after_fold = 0;
@@ -258,8 +258,8 @@ class Continuation {
     std::snprintf(line, sizeof line,
                   "branch: point %zu, Ca = %.5f, L = %.4f, v = %.5f, residual %.1e, %d Newton "
                   "/ %d GMRES iterations, %.0f s",
-                  b_.points.size() - 1, p.ca, p.length, p.velocity, p.residual,
-                  p.newton_iterations, p.gmres_iterations,
+                  b_.points.size() - 1, p.ca, p.length, p.velocity, p.residual, p.newton_iterations,
+                  p.gmres_iterations,
                   std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count());
     o_.progress(line);
   }

@@ -31,17 +31,17 @@ struct BranchPoint {
 };
 
 struct SteadyBranchOptions {
-  double ca_step = 0.05;      // the second point at (1 + ca_step) Ca_start, fixed Ca
-  double ds = 0.05;           // first arclength step, in the weighted unknowns
+  double ca_step = 0.05;  // the second point at (1 + ca_step) Ca_start, fixed Ca
+  double ds = 0.05;       // first arclength step, in the weighted unknowns
   double ds_max = 0.15;
-  double ds_min = 2e-3;       // smaller: the branch is lost (no fold found)
-  double ca_stop = 1.0;       // give up past this Ca
+  double ds_min = 2e-3;  // smaller: the branch is lost (no fold found)
+  double ca_stop = 1.0;  // give up past this Ca
   int max_points = 40;
   int points_after_fold = 2;  // points past the turn that confirm it
   double tolerance = 1e-6;    // max |G| (as steady_solve)
   int max_newton = 8;
   int krylov_max = 60;
-  double shift = 1e-2;        // preconditioner: J_p - shift I (J_p may be singular)
+  double shift = 1e-2;  // preconditioner: J_p - shift I (J_p may be singular)
   std::function<void(const std::string&)> progress;
 };
 

@@ -171,6 +171,13 @@ void search(const common::Scene& base, bool threed, const CamaxOptions& o, const
   }
 }
 
+// The fold of a branch against the bisection bracket [lo, hi], as camax.json has it.
+nlohmann::json fold_json(bool found, double ca_fold, double lo, double hi) {
+  return {{"fold_found", found},
+          {"ca_fold", found ? nlohmann::json(ca_fold) : nlohmann::json()},
+          {"fold_in_bracket", found && ca_fold >= lo && ca_fold <= hi}};
+}
+
 // The second method: the fold of the steady branch, from below the bracket [lo, hi].
 nlohmann::json axisym_continuation(const common::Scene& base, double lo, double hi) {
   axisym::BranchOptions bo;
@@ -185,11 +192,9 @@ nlohmann::json axisym_continuation(const common::Scene& base, double lo, double 
                      {"velocity", p.velocity},
                      {"residual", p.residual},
                      {"volume_rate", p.volume_rate}});
-    return {{"fold_found", b.fold_found},
-            {"ca_fold", b.fold_found ? nlohmann::json(b.ca_fold) : nlohmann::json()},
-            {"fold_in_bracket", b.fold_found && b.ca_fold >= lo && b.ca_fold <= hi},
-            {"wall_seconds", b.wall_seconds},
-            {"points", pts}};
+    nlohmann::json j = fold_json(b.fold_found, b.ca_fold, lo, hi);
+    j["wall_seconds"] = b.wall_seconds, j["points"] = pts;
+    return j;
   } catch (const std::exception& e) {
     return {{"fold_found", false}, {"error", e.what()}};
   }
@@ -212,9 +217,10 @@ nlohmann::json threed_continuation(const common::Scene& base, double lo, double 
     c.first_guess = g.state, c.first_guess_name = g.state.empty() ? "" : g.name;
   }
   const common::RunResult first = threed::run(s, c);
-  nlohmann::json j{{"start", {{"ca", s.ca},
-                              {"outcome", std::string(common::outcome_name(first.outcome))},
-                              {"wall_seconds", first.wall_seconds}}}};
+  nlohmann::json j{{"start",
+                    {{"ca", s.ca},
+                     {"outcome", std::string(common::outcome_name(first.outcome))},
+                     {"wall_seconds", first.wall_seconds}}}};
   if (first.outcome != common::Outcome::Steady) {
     j["fold_found"] = false;
     j["error"] = "no verified steady state at the starting Ca";
@@ -232,12 +238,11 @@ nlohmann::json threed_continuation(const common::Scene& base, double lo, double 
                    {"residual", p.residual},
                    {"newton_iterations", p.newton_iterations},
                    {"gmres_iterations", p.gmres_iterations}});
-  j["fold_found"] = b.fold_found;
-  j["ca_fold"] = b.fold_found ? nlohmann::json(b.ca_fold) : nlohmann::json();
-  j["fold_in_bracket"] = b.fold_found && b.ca_fold >= lo && b.ca_fold <= hi;
+  j.update(fold_json(b.fold_found, b.ca_fold, lo, hi));
   j["note"] = b.note;
   j["branch_seconds"] = b.wall_seconds;
-  j["wall_seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  j["wall_seconds"] =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   j["points"] = pts;
   return j;
 }

@@ -15,9 +15,12 @@ class StudyCommand final : public Subcommand {
  public:
   explicit StudyCommand(CLI::App& parent) {
     app = parent.add_subcommand(
-        "study", "where the methods fail: stability (eq. 2.17), film (thin-film limit), folds; "
+        "study",
+        "where the methods fail: stability (eq. 2.17), film (thin-film limit), folds; "
         "convergence (3D against axisym under mesh refinement)");
-    app->add_option("NAME", name_, "stability | film | folds | convergence")->required()->type_name("NAME");
+    app->add_option("NAME", name_, "stability | film | folds | convergence")
+        ->required()
+        ->type_name("NAME");
     app->add_flag("--quick", quick_, "coarse meshes only (minutes, not an hour)");
     app->add_option("--out", out_, "output folder (default runs/<timestamp>-study-NAME)")
         ->type_name("FOLDER");

@@ -607,8 +607,8 @@ int study_command(const std::string& name, bool quick, const fs::path& out) {
   if (name == "film") return film_study(quick, out);
   if (name == "folds") return folds_study(quick, out);
   if (name == "convergence") return convergence_study(quick, out);
-  return input_error("study", "NAME: " + name +
-                                  " is not allowed; allowed: stability, film, folds, convergence");
+  return input_error(
+      "study", "NAME: " + name + " is not allowed; allowed: stability, film, folds, convergence");
 }
 
 }  // namespace capsule::compare

@@ -117,7 +117,7 @@ ConvergenceRun convergence_run(const Case& c, const Mesh& m, const fs::path& out
 // The differences of a 3D run to the axisymmetric reference.
 struct Gaps {
   double length, axial_length, velocity, pressure_drop, tau1_max;  // relative
-  double profile, taut, rear_pole;                                  // in ell
+  double profile, taut, rear_pole;                                 // in ell
 };
 
 Gaps gaps(const ConvergenceRun& td, const ConvergenceRun& ax) {
@@ -137,9 +137,14 @@ std::vector<double> gap_values(const Gaps& g) {
   return {g.length,   g.axial_length, g.velocity, g.pressure_drop,
           g.tau1_max, g.profile,      g.taut,     g.rear_pole};
 }
-const std::vector<std::string> kGapNames = {
-    "length",  "axial_length",          "velocity",           "pressure_drop", "tau1_max",
-    "profile_distance", "taut_profile_distance", "rear_pole_difference"};
+const std::vector<std::string> kGapNames = {"length",
+                                            "axial_length",
+                                            "velocity",
+                                            "pressure_drop",
+                                            "tau1_max",
+                                            "profile_distance",
+                                            "taut_profile_distance",
+                                            "rear_pole_difference"};
 
 double element_size_3d(double a, int level) {
   const double area = 4.0 * std::numbers::pi * a * a / (20.0 * std::pow(4.0, level));
@@ -148,9 +153,9 @@ double element_size_3d(double a, int level) {
 
 void write_convergence_csv(const std::vector<std::pair<ConvergenceRun, Gaps>>& rows,
                            const fs::path& out) {
-  std::vector<std::string> header = {
-      "size_ratio", "ca",          "mesh_level", "wall_mesh", "dh",       "steady",
-      "time",       "length",      "axial_length", "velocity", "pressure_drop", "tau1_max"};
+  std::vector<std::string> header = {"size_ratio",   "ca",       "mesh_level",    "wall_mesh",
+                                     "dh",           "steady",   "time",          "length",
+                                     "axial_length", "velocity", "pressure_drop", "tau1_max"};
   for (const auto& n : kGapNames) header.push_back("d_" + n);
   header.push_back("wall_seconds");
   std::vector<std::vector<double>> cols(header.size());
@@ -196,8 +201,7 @@ nlohmann::json orders(const std::vector<std::pair<ConvergenceRun, Gaps>>& rows, 
 
 // convergence.{png,pdf}: |relative difference| of L, v, dP, tau1_max (left) and the profile
 // gaps (right) against the element size, log-log, a point type per case.
-bool draw_convergence(const std::vector<Case>& cases, const Mesh& reference,
-                      const fs::path& out) {
+bool draw_convergence(const std::vector<Case>& cases, const Mesh& reference, const fs::path& out) {
   const char* colours[] = {"#c0392b", "#27ae60", "#1f4e9c", "#8e44ad"};
   std::ostringstream left, right;
   // Columns of convergence.csv (1-based): dh 5, wall_mesh 4, the differences from 13 on.
@@ -205,8 +209,8 @@ bool draw_convergence(const std::vector<Case>& cases, const Mesh& reference,
                     const char* title) {
     o << (o.tellp() > 0 ? ", " : "") << "'convergence.csv' skip 1 using "
       << "(abs($1 - " << c.size_ratio << ") < 1e-9 && abs($2 - " << c.ca
-      << ") < 1e-9 && $4 == 0 ? $5 : 1/0):(abs($" << column << ")) with linespoints pt "
-      << pt << " lc rgb '" << colours[colour] << "' title '" << title << ", a/R " << c.size_ratio
+      << ") < 1e-9 && $4 == 0 ? $5 : 1/0):(abs($" << column << ")) with linespoints pt " << pt
+      << " lc rgb '" << colours[colour] << "' title '" << title << ", a/R " << c.size_ratio
       << ", Ca " << c.ca << "'";
   };
   for (std::size_t k = 0; k < cases.size(); ++k) {
@@ -236,15 +240,17 @@ int convergence_study(bool quick, const fs::path& out) {
   // the reference case minutes in the thin-film quadrature).
   const std::vector<Case> cases = quick ? std::vector<Case>{{0.8, 0.02}}
                                         : std::vector<Case>{{1.1, 0.05}, {0.9, 0.01}, {0.9, 0.05}};
-  std::vector<Mesh> meshes = quick ? std::vector<Mesh>{{true, 1, 0.0}, {true, 2, 0.0}}
-                                   : std::vector<Mesh>{{true, 2, 0.0}, {true, 2, 0.14},
-                                                       {true, 3, 0.0}, {true, 4, 0.0}};
+  std::vector<Mesh> meshes =
+      quick ? std::vector<Mesh>{{true, 1, 0.0}, {true, 2, 0.0}}
+            : std::vector<Mesh>{{true, 2, 0.0}, {true, 2, 0.14}, {true, 3, 0.0}, {true, 4, 0.0}};
   const Mesh reference{false, quick ? 3 : 4, 0.0};
   std::vector<std::pair<ConvergenceRun, Gaps>> rows;
   nlohmann::json j{{"reference", mesh_name(reference)}, {"cases", nlohmann::json::array()}};
   for (const Case& c : cases) {
     const ConvergenceRun ax = convergence_run(c, reference, out);
-    nlohmann::json jc{{"size_ratio", c.size_ratio}, {"ca", c.ca}, {"axisym_outcome", ax.outcome},
+    nlohmann::json jc{{"size_ratio", c.size_ratio},
+                      {"ca", c.ca},
+                      {"axisym_outcome", ax.outcome},
                       {"runs", nlohmann::json::array()}};
     for (const Mesh& m : meshes) {
       const ConvergenceRun td = convergence_run(c, m, out);

@@ -46,9 +46,8 @@ TEST(AxisymSteady, BranchFoldIsCaMaxOfTimeStepping) {
   const common::SteadyBranch k = axisym::steady_branch_krylov(s, start.state);
   ASSERT_TRUE(k.fold_found) << k.note;
   for (const auto& p : k.points) EXPECT_LE(p.residual, 1e-6) << "Ca = " << p.ca;
-  std::printf("fold: KINSOL %.6f, Newton-Krylov %.6f (%zu points, %.1f s)\n", b.ca_fold,
-              k.ca_fold, k.points.size(), k.wall_seconds);
+  std::printf("fold: KINSOL %.6f, Newton-Krylov %.6f (%zu points, %.1f s)\n", b.ca_fold, k.ca_fold,
+              k.points.size(), k.wall_seconds);
   EXPECT_NEAR(k.ca_fold / b.ca_fold, 1.0, 2e-3);
   EXPECT_NEAR(k.points.front().length / start.metrics.length, 1.0, 2e-3);
 }
-
