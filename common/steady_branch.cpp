@@ -12,6 +12,7 @@
 #include <stdexcept>
 
 #include "common/steady_residual.hpp"
+#include "common/steady_solve.hpp"
 
 namespace capsule::common {
 
@@ -237,6 +238,7 @@ class Continuation {
     f_.model().set_ca(p.ca);
     if (const auto v = f_.model().sample(u.data())) p.length = v->length, p.velocity = v->velocity;
     p.state.assign(u.data(), u.data() + n_);
+    if (o_.stability) p.rightmost = steady_stability(f_.model(), p.state).rightmost;
     if (!b_.points.empty()) arc_.push_back(arc_.back() + f_.norm(u - u1_));
     u0_ = u1_, u1_ = u;
     b_.points.push_back(std::move(p));

@@ -13,6 +13,7 @@
 // G in (y, Ca), right-preconditioned by block elimination with the LU of J_p - s I (the
 // model's approximate Jacobian, as in the steady solve) bordered by dG/dCa and t.
 
+#include <cmath>
 #include <functional>
 #include <string>
 #include <vector>
@@ -27,6 +28,7 @@ struct BranchPoint {
   double residual = 0;              // max |G| reached
   int newton_iterations = 0;
   int gmres_iterations = 0;
+  double rightmost = NAN;  // with SteadyBranchOptions::stability: the rightmost eigenvalue
   std::vector<double> state;
 };
 
@@ -42,6 +44,9 @@ struct SteadyBranchOptions {
   int max_newton = 8;
   int krylov_max = 60;
   double shift = 1e-2;  // preconditioner: J_p - shift I (J_p may be singular)
+  /// The stability check of the steady solve at every point (3D level 2: about 35 s each):
+  /// Newton follows unstable branches as readily as stable ones.
+  bool stability = false;
   std::function<void(const std::string&)> progress;
 };
 

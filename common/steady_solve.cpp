@@ -325,6 +325,22 @@ SteadySolveResult solve_steady(Dynamics& m, const std::vector<double>& y0,
   return SteadySolver(m, y0, o).run();
 }
 
+SteadyStability steady_stability(Dynamics& m, const std::vector<double>& y0,
+                                 const SteadySolveOptions& o) {
+  const VectorXd y = Eigen::Map<const VectorXd>(y0.data(), m.state_size());
+  SteadyResidual g(m, y);
+  VectorXd gy;
+  Eigen::MatrixXd jp;
+  SteadyStability s;
+  if (!g(y, gy) || !g.preconditioner_matrix(y, jp)) {
+    s.note = "the state is outside the fluid, or the model Jacobian failed";
+    return s;
+  }
+  KrylovStep k(g, m.state_size(), o.krylov_max);
+  k.factor(jp, 1.0);
+  return stability(k, y, gy, neutral_basis(m, y));
+}
+
 namespace {
 
 // The model from another initial state (the verification run starts at the solution).

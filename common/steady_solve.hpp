@@ -49,6 +49,11 @@ struct SteadySolveOptions {
 SteadySolveResult solve_steady(Dynamics& m, const std::vector<double>& y0,
                                const SteadySolveOptions& o = {});
 
+/// The stability check of steady_drive at the steady state y (G(y) = 0 at the model's Ca):
+/// the eigenvalues of the linearised motion nearest the unstable half-plane.
+SteadyStability steady_stability(Dynamics& m, const std::vector<double>& y,
+                                 const SteadySolveOptions& o = {});
+
 /// `--steady`: solve from y0 (name: the first guess), check stability, verify by a BDF run
 /// of `verify_time` from the solution. The DriverResult is the verification run's (its history,
 /// final state, outcome: steady when verified), or the solve's failure (outcome diverged, with

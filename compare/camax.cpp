@@ -15,6 +15,7 @@
 #include "axisym/run.hpp"
 #include "axisym/steady.hpp"
 #include "common/io.hpp"
+#include "common/steady_solve.hpp"
 #include "compare/case_file.hpp"
 #include "compare/cli.hpp"
 #include "compare/commands.hpp"
@@ -227,6 +228,7 @@ nlohmann::json threed_continuation(const common::Scene& base, double lo, double 
     return j;
   }
   common::SteadyBranchOptions bo;
+  bo.stability = true;
   if (!base.quiet)
     bo.progress = [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); };
   const common::SteadyBranch b = threed::steady_branch(s, first.state, bo);
@@ -237,8 +239,24 @@ nlohmann::json threed_continuation(const common::Scene& base, double lo, double 
                    {"velocity", p.velocity},
                    {"residual", p.residual},
                    {"newton_iterations", p.newton_iterations},
-                   {"gmres_iterations", p.gmres_iterations}});
+                   {"gmres_iterations", p.gmres_iterations},
+                   {"rightmost_eigenvalue",
+                    std::isfinite(p.rightmost) ? nlohmann::json(p.rightmost) : nlohmann::json()}});
   j.update(fold_json(b.fold_found, b.ca_fold, lo, hi));
+  // The stable part of the branch: up to the first point whose rightmost eigenvalue is
+  // above the marginal rate (steady_solve.hpp), the Ca_max time stepping can reach.
+  double stable_max = 0.0;
+  for (const auto& p : b.points) {
+    if (!(p.rightmost <= common::kMarginalRate)) break;
+    stable_max = std::max(stable_max, p.ca);
+  }
+  j["ca_stable_max"] = stable_max > 0 ? nlohmann::json(stable_max) : nlohmann::json();
+  char def[160];
+  std::snprintf(def, sizeof def,
+                "largest Ca of the branch before its first point with a rightmost eigenvalue "
+                "above %g V / ell",
+                common::kMarginalRate);
+  j["stable_definition"] = def;
   j["note"] = b.note;
   j["branch_seconds"] = b.wall_seconds;
   j["wall_seconds"] =
@@ -293,6 +311,8 @@ int camax_command(const common::Scene& base, const CamaxOptions& o, const fs::pa
       std::printf(
           "continuation: fold at Ca = %.5f (%s the bracket), %.1f s\n", c["ca_fold"].get<double>(),
           c.value("fold_in_bracket", false) ? "inside" : "outside", c.value("wall_seconds", kNaN));
+    if (c.contains("ca_stable_max") && c["ca_stable_max"].is_number())
+      std::printf("continuation: stable up to Ca = %.5f\n", c["ca_stable_max"].get<double>());
     else
       std::printf("continuation: no fold found (%s)\n", c.value("error", "branch ended").c_str());
   }
