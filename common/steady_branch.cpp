@@ -256,12 +256,12 @@ class Continuation {
   }
   void progress(const BranchPoint& p) const {
     if (!o_.progress) return;
-    char line[200];
+    char line[256];
     std::snprintf(line, sizeof line,
                   "branch: point %zu, Ca = %.5f, L = %.4f, v = %.5f, residual %.1e, %d Newton "
-                  "/ %d GMRES iterations, %.0f s",
+                  "/ %d GMRES iterations, rightmost eigenvalue %.3g, %.0f s",
                   b_.points.size() - 1, p.ca, p.length, p.velocity, p.residual, p.newton_iterations,
-                  p.gmres_iterations,
+                  p.gmres_iterations, p.rightmost,
                   std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count());
     o_.progress(line);
   }
