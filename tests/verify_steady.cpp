@@ -43,11 +43,23 @@ TEST(AxisymSteady, BranchFoldIsCaMaxOfTimeStepping) {
   s.steady_solve = true;
   const common::RunResult start = axisym::run(s);
   ASSERT_EQ(start.outcome, common::Outcome::Steady);
-  const common::SteadyBranch k = axisym::steady_branch_krylov(s, start.state);
+  common::SteadyBranchOptions ko;
+  ko.stability = true;
+  const common::SteadyBranch k = axisym::steady_branch_krylov(s, start.state, ko);
   ASSERT_TRUE(k.fold_found) << k.note;
   for (const auto& p : k.points) EXPECT_LE(p.residual, 1e-6) << "Ca = " << p.ca;
   std::printf("fold: KINSOL %.6f, Newton-Krylov %.6f (%zu points, %.1f s)\n", b.ca_fold, k.ca_fold,
               k.points.size(), k.wall_seconds);
+  for (const auto& p : k.points)
+    std::printf("  Ca %.5f L %.4f rightmost %+.3f\n", p.ca, p.length, p.rightmost);
   EXPECT_NEAR(k.ca_fold / b.ca_fold, 1.0, 2e-3);
   EXPECT_NEAR(k.points.front().length / start.metrics.length, 1.0, 2e-3);
+  // A saddle-node: the branch time stepping reaches is stable up to the fold, the point
+  // just past it unstable (measured: -0.31 ... -0.06 up to Ca 0.06561, +0.157 at 0.06555
+  // past the fold; the branch turns again at 0.0647 and is stable beyond, as in the README).
+  std::size_t past = 1;
+  while (past < k.points.size() && k.points[past].ca > k.points[past - 1].ca) ++past;
+  ASSERT_LT(past, k.points.size());
+  for (std::size_t i = 0; i < past; ++i) EXPECT_LT(k.points[i].rightmost, 0.0) << i;
+  EXPECT_GT(k.points[past].rightmost, 0.05);
 }
