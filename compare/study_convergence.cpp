@@ -233,6 +233,56 @@ bool draw_convergence(const std::vector<Case>& cases, const Mesh& reference, con
                         kPairCanvas);
 }
 
+using Rows = std::vector<std::pair<ConvergenceRun, Gaps>>;
+
+// One case: the axisymmetric reference and every 3D mesh, into rows; its JSON record.
+nlohmann::json convergence_case(const Case& c, const Mesh& reference,
+                                const std::vector<Mesh>& meshes, const fs::path& out, Rows& rows) {
+  const ConvergenceRun ax = convergence_run(c, reference, out);
+  nlohmann::json jc{{"size_ratio", c.size_ratio},
+                    {"ca", c.ca},
+                    {"axisym_outcome", ax.outcome},
+                    {"runs", nlohmann::json::array()}};
+  for (const Mesh& m : meshes) {
+    const ConvergenceRun td = convergence_run(c, m, out);
+    nlohmann::json jr{{"mesh", mesh_name(m)}};
+    if (!td.refused.empty()) {
+      jr["refused"] = "not run: needs " + td.refused;
+      std::printf("%s %s: refused (%s)\n", case_name(c).c_str(), mesh_name(m).c_str(),
+                  td.refused.c_str());
+      jc["runs"].push_back(jr);
+      continue;
+    }
+    const Gaps g = gaps(td, ax);
+    jr["outcome"] = td.outcome, jr["time"] = td.time, jr["wall_seconds"] = td.seconds;
+    const std::vector<double> v = gap_values(g);
+    for (std::size_t k = 0; k < kGapNames.size(); ++k) jr[kGapNames[k]] = v[k];
+    std::printf(
+        "%s %s (%s at t = %.1f, %.0f s): L %+.2f%%, L_a %+.2f%%, v %+.2f%%, dP %+.2f%%, "
+        "tau1_max %+.2f%%, profile %.4f, taut %.4f, rear pole %+.4f\n",
+        case_name(c).c_str(), mesh_name(m).c_str(), td.outcome.c_str(), td.time, td.seconds,
+        100 * g.length, 100 * g.axial_length, 100 * g.velocity, 100 * g.pressure_drop,
+        100 * g.tau1_max, g.profile, g.taut, g.rear_pole);
+    std::fflush(stdout);
+    jc["runs"].push_back(jr);
+    rows.emplace_back(td, g);
+  }
+  jc["orders"] = orders(rows, c);
+  return jc;
+}
+
+// convergence.csv, .json and the figure of the cases done so far (rewritten after each case,
+// so that a long study shows its results as they come).
+bool write_convergence(const Rows& rows, nlohmann::json j, const std::vector<Case>& done,
+                       const Mesh& reference, const fs::path& out) {
+  j["definitions"] = {
+      {"differences", "3D / axisym - 1 for L, L_a, v, dP, tau1_max; profile gaps in ell"},
+      {"orders", "log2(|e_l| / |e_(l+1)|) between consecutive 3D levels (level's own wall)"}};
+  write_convergence_csv(rows, out);
+  common::write_text_atomic(out / "convergence.json", j.dump(2) + "\n");
+  return draw_convergence(done, reference, out);
+}
+
 }  // namespace
 
 int convergence_study(bool quick, const fs::path& out) {
@@ -242,49 +292,18 @@ int convergence_study(bool quick, const fs::path& out) {
                                         : std::vector<Case>{{1.1, 0.05}, {0.9, 0.01}, {0.9, 0.05}};
   std::vector<Mesh> meshes =
       quick ? std::vector<Mesh>{{true, 1, 0.0}, {true, 2, 0.0}}
-            : std::vector<Mesh>{{true, 2, 0.0}, {true, 2, 0.14}, {true, 3, 0.0}, {true, 4, 0.0}};
+            : std::vector<Mesh>{{true, 2, 0.0}, {true, 3, 0.0}, {true, 4, 0.0}, {true, 2, 0.14}};
+  // The finer wall last: the figure joins consecutive rows of a case, the levels' own walls.
   const Mesh reference{false, quick ? 3 : 4, 0.0};
-  std::vector<std::pair<ConvergenceRun, Gaps>> rows;
+  Rows rows;
   nlohmann::json j{{"reference", mesh_name(reference)}, {"cases", nlohmann::json::array()}};
+  std::vector<Case> done;
+  bool plotted = false;
   for (const Case& c : cases) {
-    const ConvergenceRun ax = convergence_run(c, reference, out);
-    nlohmann::json jc{{"size_ratio", c.size_ratio},
-                      {"ca", c.ca},
-                      {"axisym_outcome", ax.outcome},
-                      {"runs", nlohmann::json::array()}};
-    for (const Mesh& m : meshes) {
-      const ConvergenceRun td = convergence_run(c, m, out);
-      nlohmann::json jr{{"mesh", mesh_name(m)}};
-      if (!td.refused.empty()) {
-        jr["refused"] = "not run: needs " + td.refused;
-        std::printf("%s %s: refused (%s)\n", case_name(c).c_str(), mesh_name(m).c_str(),
-                    td.refused.c_str());
-        jc["runs"].push_back(jr);
-        continue;
-      }
-      const Gaps g = gaps(td, ax);
-      jr["outcome"] = td.outcome, jr["time"] = td.time, jr["wall_seconds"] = td.seconds;
-      const std::vector<double> v = gap_values(g);
-      for (std::size_t k = 0; k < kGapNames.size(); ++k) jr[kGapNames[k]] = v[k];
-      std::printf(
-          "%s %s (%s at t = %.1f, %.0f s): L %+.2f%%, L_a %+.2f%%, v %+.2f%%, dP %+.2f%%, "
-          "tau1_max %+.2f%%, profile %.4f, taut %.4f, rear pole %+.4f\n",
-          case_name(c).c_str(), mesh_name(m).c_str(), td.outcome.c_str(), td.time, td.seconds,
-          100 * g.length, 100 * g.axial_length, 100 * g.velocity, 100 * g.pressure_drop,
-          100 * g.tau1_max, g.profile, g.taut, g.rear_pole);
-      std::fflush(stdout);
-      jc["runs"].push_back(jr);
-      rows.emplace_back(td, g);
-    }
-    j["cases"].push_back(jc);
+    j["cases"].push_back(convergence_case(c, reference, meshes, out, rows));
+    done.push_back(c);
+    plotted = write_convergence(rows, j, done, reference, out);
   }
-  for (std::size_t k = 0; k < cases.size(); ++k) j["cases"][k]["orders"] = orders(rows, cases[k]);
-  j["definitions"] = {
-      {"differences", "3D / axisym - 1 for L, L_a, v, dP, tau1_max; profile gaps in ell"},
-      {"orders", "log2(|e_l| / |e_(l+1)|) between consecutive 3D levels (level's own wall)"}};
-  write_convergence_csv(rows, out);
-  common::write_text_atomic(out / "convergence.json", j.dump(2) + "\n");
-  const bool plotted = draw_convergence(cases, reference, out);
   std::printf("wrote %s%s\n", (out / "convergence.csv").string().c_str(),
               plotted ? ", convergence.json and convergence.{png,pdf}" : " (gnuplot failed)");
   return 0;
