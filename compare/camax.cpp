@@ -179,6 +179,12 @@ nlohmann::json fold_json(bool found, double ca_fold, double lo, double hi) {
           {"fold_in_bracket", found && ca_fold >= lo && ca_fold <= hi}};
 }
 
+// What both models' branch points have: Ca, L, v_O and the residual of the solve.
+template <class Point>
+nlohmann::json point_json(const Point& p) {
+  return {{"ca", p.ca}, {"length", p.length}, {"velocity", p.velocity}, {"residual", p.residual}};
+}
+
 // The second method: the fold of the steady branch, from below the bracket [lo, hi].
 nlohmann::json axisym_continuation(const common::Scene& base, double lo, double hi) {
   axisym::BranchOptions bo;
@@ -187,12 +193,10 @@ nlohmann::json axisym_continuation(const common::Scene& base, double lo, double 
   try {
     const axisym::Branch b = axisym::steady_branch(base, bo);
     nlohmann::json pts = nlohmann::json::array();
-    for (const auto& p : b.points)
-      pts.push_back({{"ca", p.ca},
-                     {"length", p.length},
-                     {"velocity", p.velocity},
-                     {"residual", p.residual},
-                     {"volume_rate", p.volume_rate}});
+    for (const auto& p : b.points) {
+      pts.push_back(point_json(p));
+      pts.back()["volume_rate"] = p.volume_rate;
+    }
     nlohmann::json j = fold_json(b.fold_found, b.ca_fold, lo, hi);
     j["wall_seconds"] = b.wall_seconds, j["points"] = pts;
     return j;
@@ -233,15 +237,13 @@ nlohmann::json threed_continuation(const common::Scene& base, double lo, double 
     bo.progress = [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); };
   const common::SteadyBranch b = threed::steady_branch(s, first.state, bo);
   nlohmann::json pts = nlohmann::json::array();
-  for (const auto& p : b.points)
-    pts.push_back({{"ca", p.ca},
-                   {"length", p.length},
-                   {"velocity", p.velocity},
-                   {"residual", p.residual},
-                   {"newton_iterations", p.newton_iterations},
-                   {"gmres_iterations", p.gmres_iterations},
-                   {"rightmost_eigenvalue",
-                    std::isfinite(p.rightmost) ? nlohmann::json(p.rightmost) : nlohmann::json()}});
+  for (const auto& p : b.points) {
+    nlohmann::json q = point_json(p);
+    q["newton_iterations"] = p.newton_iterations, q["gmres_iterations"] = p.gmres_iterations;
+    q["rightmost_eigenvalue"] =
+        std::isfinite(p.rightmost) ? nlohmann::json(p.rightmost) : nlohmann::json();
+    pts.push_back(q);
+  }
   j.update(fold_json(b.fold_found, b.ca_fold, lo, hi));
   // The stable part of the branch: up to the first point whose rightmost eigenvalue is
   // above the marginal rate (steady_solve.hpp), the Ca_max time stepping can reach.
@@ -311,10 +313,10 @@ int camax_command(const common::Scene& base, const CamaxOptions& o, const fs::pa
       std::printf(
           "continuation: fold at Ca = %.5f (%s the bracket), %.1f s\n", c["ca_fold"].get<double>(),
           c.value("fold_in_bracket", false) ? "inside" : "outside", c.value("wall_seconds", kNaN));
-    if (c.contains("ca_stable_max") && c["ca_stable_max"].is_number())
-      std::printf("continuation: stable up to Ca = %.5f\n", c["ca_stable_max"].get<double>());
     else
       std::printf("continuation: no fold found (%s)\n", c.value("error", "branch ended").c_str());
+    if (c.contains("ca_stable_max") && c["ca_stable_max"].is_number())
+      std::printf("continuation: stable up to Ca = %.5f\n", c["ca_stable_max"].get<double>());
   }
   auto bound = [&j](const char* k) { return j[k].is_number() ? j[k].get<double>() : NAN; };
   std::printf("Ca_max in [%.5f, %.5f] (%zu runs)\nwrote %s\n", bound("ca_steady"),
