@@ -45,28 +45,55 @@ struct Skalak {
 
 enum class LawKind { NeoHookean, Skalak };
 
+/// `Plain`: the law as it is, compression included (the reference paper's model).
+/// `TensionField`: its relaxed form (Pipkin 1986, IMA J. Appl. Math. 36; Steigmann 1990,
+/// Proc. R. Soc. A 429), the zero-bending limit of a wrinkling membrane: no compression.
+enum class MembraneKind { Plain, TensionField };
+
+/// The state of a point of a tension-field membrane: both principal tensions > 0 (taut),
+/// one direction in tension and the other wrinkled (tau_minor = 0), or no tension (slack).
+enum class TensionState { Taut, Wrinkled, Slack };
+
 /// The law chosen for a run: a small value type dispatching to one of the above.
+/// With the tension-field membrane, tensions, energy and energy_derivatives are the relaxed
+/// ones; for stretches in either order (the larger is the major one).
 struct MembraneLaw {
   LawKind kind = LawKind::NeoHookean;
   double skalak_c = 1.0;
+  MembraneKind membrane = MembraneKind::Plain;
 
-  Tensions tensions(double l1, double l2) const {
-    return kind == LawKind::NeoHookean ? NeoHookean{}.tensions(l1, l2)
-                                       : Skalak{skalak_c}.tensions(l1, l2);
-  }
-  double energy(double l1, double l2) const {
-    return kind == LawKind::NeoHookean ? NeoHookean{}.energy(l1, l2)
-                                       : Skalak{skalak_c}.energy(l1, l2);
-  }
-  Tensions energy_derivatives(double l1, double l2) const {
-    return kind == LawKind::NeoHookean ? NeoHookean{}.energy_derivatives(l1, l2)
-                                       : Skalak{skalak_c}.energy_derivatives(l1, l2);
-  }
+  /// Cauchy tensions tau1 = (dw/dl1) / l2, tau2 = (dw/dl2) / l1.
+  Tensions tensions(double l1, double l2) const;
+  double energy(double l1, double l2) const;
+  /// dw/dl1, dw/dl2.
+  Tensions energy_derivatives(double l1, double l2) const;
+  /// The plain law's dw/d(tr C), dw/d(det C): the relaxed law uses them where taut only.
   InvariantDerivatives invariant_derivatives(double trace_c, double det_c) const {
     return kind == LawKind::NeoHookean ? NeoHookean{}.invariant_derivatives(trace_c, det_c)
                                        : Skalak{skalak_c}.invariant_derivatives(trace_c, det_c);
   }
+
+  /// Natural width: the minor stretch at which the minor tension vanishes for the major
+  /// stretch l (uniaxial tension). Neo-Hookean l^-1/2; Skalak sqrt((1 + C l^2)/(1 + C l^4)).
+  double natural_width(double l) const;
+  /// State of the tension-field membrane at stretches in either order.
+  TensionState state(double l1, double l2) const;
+  /// Uniaxial (wrinkled) energy w(l, natural_width(l)) and its derivative dw/dl: by the
+  /// envelope theorem the derivative of w in l at fixed natural width, as dw/dl2 = 0 there.
+  double uniaxial_energy(double l) const;
+  double uniaxial_energy_derivative(double l) const;
+
   std::string_view name() const { return kind == LawKind::NeoHookean ? "neo-hookean" : "skalak"; }
+
+ private:
+  Tensions plain_energy_derivatives(double l1, double l2) const {
+    return kind == LawKind::NeoHookean ? NeoHookean{}.energy_derivatives(l1, l2)
+                                       : Skalak{skalak_c}.energy_derivatives(l1, l2);
+  }
+  double plain_energy(double l1, double l2) const {
+    return kind == LawKind::NeoHookean ? NeoHookean{}.energy(l1, l2)
+                                       : Skalak{skalak_c}.energy(l1, l2);
+  }
 };
 
 }  // namespace capsule::common

@@ -151,6 +151,106 @@ TEST(Constitutive, NeoHookeanSoftensSkalakHardens) {
   EXPECT_GT(slope(sk, 3.0), slope(sk, 1.5));
 }
 
+// Tension-field (relaxed) membrane, DESIGN section 13.
+const MembraneLaw kRelaxedLaws[] = {{LawKind::NeoHookean, 1.0, MembraneKind::TensionField},
+                                    {LawKind::Skalak, 1.0, MembraneKind::TensionField},
+                                    {LawKind::Skalak, 7.0, MembraneKind::TensionField}};
+
+TEST(TensionField, NaturalWidthIsWhereTheMinorTensionVanishes) {
+  for (const MembraneLaw& law : kRelaxedLaws) {
+    const MembraneLaw plain{law.kind, law.skalak_c};
+    for (double l : {1.0, 1.1, 1.5, 2.5}) {
+      const double m = law.natural_width(l);
+      EXPECT_NEAR(plain.tensions(l, m).tau2, 0.0, 1e-13) << law.name() << " " << l;
+      EXPECT_GT(plain.tensions(l, m * 1.01).tau2, 0.0);  // the minor tension grows with m
+      EXPECT_LT(plain.tensions(l, m * 0.99).tau2, 0.0);
+    }
+  }
+  EXPECT_DOUBLE_EQ(kRelaxedLaws[0].natural_width(4.0), 0.5);  // NH: l^-1/2
+  // Skalak: m*^2 = (1 + C l^2) / (1 + C l^4); C = 1, l = 2: 5 / 17.
+  EXPECT_NEAR(kRelaxedLaws[1].natural_width(2.0), std::sqrt(5.0 / 17.0), 1e-15);
+}
+
+TEST(TensionField, NeoHookeanUniaxialTensionClosedForm) {
+  const MembraneLaw& nh = kRelaxedLaws[0];
+  for (double l : {1.05, 1.3, 2.0, 3.0}) {
+    // w(l, l^-1/2) = (1/2)(l^2 + 2/l - 3); at the natural width tau1 = l^3/2 - l^-3/2.
+    EXPECT_NEAR(nh.uniaxial_energy(l), 0.5 * (l * l + 2.0 / l - 3.0), 1e-14);
+    const double m = 1.0 / std::sqrt(l);
+    EXPECT_NEAR(nh.tensions(l, m).tau1, std::pow(l, 1.5) - std::pow(l, -1.5), 1e-13);
+    // Narrower than its natural width (wrinkled): tau1 = (l - l^-2) / l2 per unit length of
+    // the mean surface, and no minor tension.
+    for (double l2 : {0.4 * m, 0.9 * m}) {
+      EXPECT_EQ(nh.state(l, l2), TensionState::Wrinkled);
+      EXPECT_NEAR(nh.tensions(l, l2).tau1, (l - 1.0 / (l * l)) / l2, 1e-13);
+      EXPECT_EQ(nh.tensions(l, l2).tau2, 0.0);
+      EXPECT_NEAR(nh.tensions(l2, l).tau2, (l - 1.0 / (l * l)) / l2, 1e-13);  // either order
+      EXPECT_EQ(nh.tensions(l2, l).tau1, 0.0);
+    }
+  }
+}
+
+TEST(TensionField, StatesAndNoCompression) {
+  const MembraneLaw& nh = kRelaxedLaws[0];
+  EXPECT_EQ(nh.state(1.2, 1.1), TensionState::Taut);
+  EXPECT_EQ(nh.state(1.2, 0.8), TensionState::Wrinkled);
+  EXPECT_EQ(nh.state(0.9, 0.95), TensionState::Slack);
+  EXPECT_EQ(nh.tensions(0.9, 0.95).tau1, 0.0);
+  EXPECT_EQ(nh.energy(0.9, 0.95), 0.0);
+  for (const MembraneLaw& law : kRelaxedLaws) {
+    const MembraneLaw plain{law.kind, law.skalak_c};
+    int compressed = 0;
+    for (double l1 = 0.5; l1 < 2.5; l1 += 0.05)
+      for (double l2 = 0.5; l2 < 2.5; l2 += 0.05) {
+        const Tensions t = law.tensions(l1, l2), p = plain.tensions(l1, l2);
+        EXPECT_GE(t.tau1, 0.0) << l1 << " " << l2;
+        EXPECT_GE(t.tau2, 0.0) << l1 << " " << l2;
+        compressed += p.tau1 < 0 || p.tau2 < 0;
+        if (law.state(l1, l2) == TensionState::Taut) {  // the law as it is
+          EXPECT_EQ(t.tau1, p.tau1);
+          EXPECT_EQ(t.tau2, p.tau2);
+          EXPECT_GT(std::min(p.tau1, p.tau2), 0.0);
+        }
+        // Relaxation only lowers the energy (the relaxed energy is the lower envelope).
+        EXPECT_LE(law.energy(l1, l2), plain.energy(l1, l2) + 1e-15);
+      }
+    EXPECT_GT(compressed, 100);  // the grid does reach compression
+  }
+}
+
+TEST(TensionField, EnergyAndTensionsAreContinuousAcrossTheBoundaries) {
+  const double h = 1e-9;
+  for (const MembraneLaw& law : kRelaxedLaws)
+    for (double l : {1.1, 1.6, 2.4}) {
+      const double m = law.natural_width(l);  // taut / wrinkled
+      EXPECT_NEAR(law.energy(l, m * (1 + h)), law.energy(l, m * (1 - h)), 1e-8);
+      const Tensions up = law.tensions(l, m * (1 + h)), down = law.tensions(l, m * (1 - h));
+      EXPECT_NEAR(up.tau1, down.tau1, 1e-7) << law.name() << " " << l;
+      EXPECT_NEAR(up.tau2, down.tau2, 1e-7) << law.name() << " " << l;
+      for (double l2 : {0.6, 0.95}) {  // wrinkled / slack at l = 1
+        const Tensions w = law.tensions(1 + h, l2), s = law.tensions(1 - h, l2);
+        EXPECT_NEAR(w.tau1, s.tau1, 1e-7);
+        EXPECT_NEAR(law.energy(1 + h, l2), law.energy(1 - h, l2), 1e-12);
+      }
+    }
+}
+
+TEST(TensionField, TensionsAreEnergyDerivatives) {
+  // Away from the boundaries, where the energy is smooth (central differences of a C1
+  // function across a boundary are only first-order accurate).
+  const double h = 1e-5;
+  for (const MembraneLaw& law : kRelaxedLaws)
+    for (const auto& [l1, l2] : std::vector<std::pair<double, double>>{
+             {1.5, 1.4}, {1.4, 0.7}, {0.6, 1.8}, {0.8, 0.7}, {2.0, 0.9}, {1.2, 0.5}}) {
+      const double dw1 = (law.energy(l1 + h, l2) - law.energy(l1 - h, l2)) / (2 * h);
+      const double dw2 = (law.energy(l1, l2 + h) - law.energy(l1, l2 - h)) / (2 * h);
+      const Tensions d = law.energy_derivatives(l1, l2);
+      const double tol = 1e-8 * (1 + std::abs(dw1) + std::abs(dw2));
+      EXPECT_NEAR(d.tau1, dw1, tol) << law.name() << " " << l1 << " " << l2;
+      EXPECT_NEAR(d.tau2, dw2, tol) << law.name() << " " << l1 << " " << l2;
+    }
+}
+
 }  // namespace
 }  // namespace capsule::common
 
@@ -161,7 +261,7 @@ TEST(Constitutive, InvariantDerivativesMatchStretchDerivatives) {
   for (const MembraneLaw law :
        {MembraneLaw{LawKind::NeoHookean, 1.0}, MembraneLaw{LawKind::Skalak, 1.0},
         MembraneLaw{LawKind::Skalak, 7.5}}) {
-    for (const auto [l1, l2] : {std::pair{1.0, 1.0}, std::pair{1.3, 0.8}, std::pair{0.7, 1.6}}) {
+    for (const auto& [l1, l2] : {std::pair{1.0, 1.0}, std::pair{1.3, 0.8}, std::pair{0.7, 1.6}}) {
       const double a = l1 * l1, b = l2 * l2;
       const InvariantDerivatives d = law.invariant_derivatives(a + b, a * b);
       const Tensions w = law.energy_derivatives(l1, l2);

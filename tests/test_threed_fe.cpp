@@ -8,6 +8,8 @@
 #include <cmath>
 #include <numbers>
 
+#include <Eigen/Eigenvalues>
+
 #include "common/convergence.hpp"
 #include "threed/membrane.hpp"
 #include "threed/mesh.hpp"
@@ -92,6 +94,65 @@ TEST(MembraneFE, ForcesAreTheEnergyGradient) {
       const double fd = (fe.energy(xp) - fe.energy(xm)) / (2 * eps);
       EXPECT_NEAR(f(i, c), fd, 1e-6 * (1 + std::abs(fd))) << i << " " << c;
     }
+}
+
+TEST(MembraneFE, TensionFieldForcesAreTheEnergyGradientAndCarryNoCompression) {
+  // A deformation with taut, wrinkled and slack parts: stretched along x, squeezed in y.
+  const SurfaceMesh m = icosphere(1, 1.0);
+  for (const common::LawKind kind : {common::LawKind::NeoHookean, common::LawKind::Skalak}) {
+    const common::MembraneLaw law{kind, 2.0, common::MembraneKind::TensionField};
+    const MembraneFE fe(m, law);
+    Points x = m.x;
+    for (int i = 0; i < m.nodes(); ++i)
+      x.row(i) = Eigen::RowVector3d(m.x(i, 0) * (1.25 + 0.1 * m.x(i, 2)), 0.8 * m.x(i, 1),
+                                    0.97 * m.x(i, 2) + 0.1 * m.x(i, 0) * m.x(i, 1));
+    const Points f = fe.forces(x);
+    const double eps = 1e-6;
+    for (int i : {0, 7, 40, 161})
+      for (int c = 0; c < 3; ++c) {
+        Points xp = x, xm = x;
+        xp(i, c) += eps, xm(i, c) -= eps;
+        const double fd = (fe.energy(xp) - fe.energy(xm)) / (2 * eps);
+        EXPECT_NEAR(f(i, c), fd, 1e-6 * (1 + std::abs(fd))) << law.name() << " " << i << " " << c;
+      }
+    // Node tensions: the tangent tension tensor has no negative eigenvalue, and the plain
+    // law does compress this shape.
+    const common::MembraneLaw plain_law{kind, 2.0};
+    double relaxed_min = 1e300, plain_min = 1e300;
+    const auto relaxed = fe.node_tensions(x), plain = MembraneFE(m, plain_law).node_tensions(x);
+    for (int i = 0; i < m.nodes(); ++i) {
+      relaxed_min = std::min(relaxed_min, Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(
+                                              0.5 * (relaxed[i] + relaxed[i].transpose()))
+                                              .eigenvalues()
+                                              .minCoeff());
+      plain_min = std::min(plain_min, Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(
+                                          0.5 * (plain[i] + plain[i].transpose()))
+                                          .eigenvalues()
+                                          .minCoeff());
+    }
+    EXPECT_GT(relaxed_min, -1e-12) << law.name();
+    EXPECT_LT(plain_min, -0.1) << law.name();
+  }
+}
+
+TEST(MembraneFE, TensionFieldUniaxialStretchMatchesTheLaw) {
+  // An affine map stretching by l along e1, a tangent of the sphere at node 0, and by l2
+  // (below the natural width) along the other tangent e2 and the normal: the node is
+  // wrinkled, tau = tau1 e1 e1 with tau1 = (l - l^-2) / l2 (neo-Hookean, section 13).
+  const SurfaceMesh m = icosphere(3, 1.0);
+  const common::MembraneLaw law{common::LawKind::NeoHookean, 1.0,
+                                common::MembraneKind::TensionField};
+  const double l = 1.4, l2 = 0.7;  // natural width 1.4^-1/2 = 0.845
+  const Eigen::Vector3d n = m.x.row(0).normalized().transpose();
+  const Eigen::Vector3d e1 = n.unitOrthogonal(), e2 = n.cross(e1);
+  const Eigen::Matrix3d f =
+      l * e1 * e1.transpose() + l2 * (e2 * e2.transpose() + n * n.transpose());
+  const Points x = m.x * f.transpose();
+  const Eigen::Matrix3d tau = MembraneFE(m, law).node_tensions(x)[0];
+  const double tau1 = (l - 1 / (l * l)) / l2;
+  EXPECT_NEAR(e1.dot(tau * e1), tau1, 1e-3 * tau1);
+  EXPECT_NEAR(e2.dot(tau * e2), 0.0, 1e-2 * tau1);
+  EXPECT_NEAR(e1.dot(tau * e2), 0.0, 1e-2 * tau1);
 }
 
 TEST(MembraneFE, FreeMembraneHasNoNetForceOrTorque) {

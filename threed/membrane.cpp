@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <utility>
 
 #include "common/quadrature.hpp"
 
@@ -34,10 +35,34 @@ Strain strain(const Eigen::Matrix2d& g_ref_inv, double det_g_ref, const P2Tangen
   return {g, (g_ref_inv * g).trace(), g.determinant() / det_g_ref};
 }
 
-// Second Piola-Kirchhoff tension S^ab = 2 dw/dg_ab = 2 (w_tr G^ab + w_det det C g^ab): the
-// one place the law turns stretches into tensions.
+// l1^2 >= l2^2, the eigenvalues of C.
+std::pair<double, double> principal_squares(const Strain& c) {
+  const double disc = std::sqrt(std::max(0.0, 0.25 * c.trace * c.trace - c.det));
+  const double a = 0.5 * c.trace + disc;
+  return {a, std::max(c.det / a, 1e-300)};
+}
+
+// Second Piola-Kirchhoff tension S^ab = 2 dw/dg_ab: the one place the law turns stretches
+// into tensions. Taut (and the plain membrane): 2 (w_tr G^ab + w_det det C g^ab), regular at
+// l1 = l2. Tension-field membrane, wrinkled: w = w_u(l1) with l1^2 the largest eigenvalue of
+// g v = l1^2 G v; for v normalised by v.G.v = 1, d(l1^2)/dg_ab = v^a v^b, so S = (w_u' / l1)
+// v v (uniaxial along the deformed direction v^a g_a, of length l1). Slack: S = 0.
 Eigen::Matrix2d pk2_tension(const common::MembraneLaw& law, const Eigen::Matrix2d& g_ref_inv,
                             const Strain& c) {
+  if (law.membrane == common::MembraneKind::TensionField) {
+    const auto [a, b] = principal_squares(c);
+    const double l1 = std::sqrt(a), l2 = std::sqrt(b);
+    const common::TensionState state = law.state(l1, l2);
+    if (state == common::TensionState::Slack) return Eigen::Matrix2d::Zero();
+    if (state == common::TensionState::Wrinkled) {
+      // Eigenvector of G^-1 g for a: orthogonal to a row of G^-1 g - a I (the larger one).
+      const Eigen::Matrix2d m = g_ref_inv * c.g;
+      const Eigen::Vector2d v1(m(0, 1), a - m(0, 0)), v2(a - m(1, 1), m(1, 0));
+      Eigen::Vector2d v = v1.squaredNorm() >= v2.squaredNorm() ? v1 : v2;
+      v /= std::sqrt(v.dot(g_ref_inv.inverse() * v));
+      return (law.uniaxial_energy_derivative(l1) / l1) * v * v.transpose();
+    }
+  }
   const common::InvariantDerivatives d = law.invariant_derivatives(c.trace, c.det);
   return 2.0 * (d.d_trace * g_ref_inv + d.d_det * c.det * c.g.inverse());
 }
@@ -149,9 +174,7 @@ double MembraneFE::energy(const Points& x) const {
   double w = 0.0;
   for (const QuadPoint& q : qp_) {
     const Strain c = strain(q.g_inv, q.det_g, tangents(x, ref_.tri[q.element], q.basis));
-    // l1^2, l2^2 as the eigenvalues of C.
-    const double disc = std::sqrt(std::max(0.0, 0.25 * c.trace * c.trace - c.det));
-    const double a = 0.5 * c.trace + disc, b = std::max(c.det / a, 1e-300);
+    const auto [a, b] = principal_squares(c);
     w += q.weight * law_.energy(std::sqrt(a), std::sqrt(b));
   }
   return w;
