@@ -24,6 +24,7 @@ ModelOptions model_options(const common::Scene& s) {
   o.ca = s.ca;
   o.law.kind = s.law;
   o.law.skalak_c = s.skalak_c;
+  o.law.membrane = s.membrane;
   o.elements = elements_for_level(s.mesh);
   o.entrance_b = s.entrance_b;
   return o;
@@ -40,6 +41,10 @@ common::Profile profile_of(const Model& m) {
     p.z.push_back(z);
     p.tau1.push_back(mer.tau1[i]);
     p.tau2.push_back(mer.tau2[i]);
+    const common::MembraneLaw& law = m.options().law;
+    if (law.membrane == common::MembraneKind::TensionField)
+      p.wrinkled.push_back(
+          law.state(mer.lambda1[i], mer.lambda2[i]) == common::TensionState::Taut ? 0.0 : 1.0);
   }
   p.theta_over_pi.front() = 0.0, p.theta_over_pi.back() = 1.0;
   return p;

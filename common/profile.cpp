@@ -15,7 +15,7 @@ namespace {
 void check_profile(const Profile& p) {
   const std::size_t n = p.z.size();
   if (n < 2 || p.y.size() != n || p.theta_over_pi.size() != n || p.tau1.size() != n ||
-      p.tau2.size() != n)
+      p.tau2.size() != n || !(p.wrinkled.empty() || p.wrinkled.size() == n))
     throw std::invalid_argument("Profile: at least two points and equally long columns needed");
 }
 
@@ -32,6 +32,32 @@ std::vector<double> moving_average(const std::vector<double>& v, int window) {
     out[i] = s / (hi - lo + 1);
   }
   return out;
+}
+
+// Intervals of the profile where f < 0, edges at the linear zero crossing in theta and z.
+void negative_zones(const Profile& p, const std::vector<double>& f, std::vector<Interval>& theta,
+                    std::vector<Interval>& zs) {
+  const int n = p.size();
+  bool inside = f[0] < 0;
+  double lo_theta = p.theta_over_pi[0], lo_z = p.z[0];
+  auto close = [&](double hi_theta, double hi_z) {
+    theta.push_back({lo_theta, hi_theta});
+    zs.push_back({std::min(lo_z, hi_z), std::max(lo_z, hi_z)});
+  };
+  for (int i = 0; i + 1 < n; ++i) {
+    const bool next_inside = f[i + 1] < 0;
+    if (next_inside == inside) continue;
+    const double s = f[i] / (f[i] - f[i + 1]);
+    const double t = p.theta_over_pi[i] + s * (p.theta_over_pi[i + 1] - p.theta_over_pi[i]);
+    const double z = p.z[i] + s * (p.z[i + 1] - p.z[i]);
+    if (next_inside) {
+      lo_theta = t, lo_z = z;
+    } else {
+      close(t, z);
+    }
+    inside = next_inside;
+  }
+  if (inside) close(p.theta_over_pi[n - 1], p.z[n - 1]);
 }
 
 double point_segment_distance(double py, double pz, double ay, double az, double by, double bz) {
@@ -65,30 +91,15 @@ ProfileMetrics profile_metrics(const Profile& p, int tau2_window) {
   m.tau2_min = *std::min_element(p.tau2.begin(), p.tau2.end());
   m.apparent_size_ratio = std::cbrt(3.0 * revolved_volume(p) / (4.0 * std::numbers::pi));
 
-  // Compression zones: where (averaged) tau2 < 0, edges at the linear zero crossing, mapped to
-  // z with the same fraction of the segment.
-  const std::vector<double> t2 = tau2_window > 0 ? moving_average(p.tau2, tau2_window) : p.tau2;
-  const int n = p.size();
-  bool inside = t2[0] < 0;
-  double lo_theta = p.theta_over_pi[0], lo_z = p.z[0];
-  auto close = [&](double hi_theta, double hi_z) {
-    m.compression_theta.push_back({lo_theta, hi_theta});
-    m.compression_z.push_back({std::min(lo_z, hi_z), std::max(lo_z, hi_z)});
-  };
-  for (int i = 0; i + 1 < n; ++i) {
-    const bool next_inside = t2[i + 1] < 0;
-    if (next_inside == inside) continue;
-    const double f = t2[i] / (t2[i] - t2[i + 1]);
-    const double theta = p.theta_over_pi[i] + f * (p.theta_over_pi[i + 1] - p.theta_over_pi[i]);
-    const double z = p.z[i] + f * (p.z[i + 1] - p.z[i]);
-    if (next_inside) {
-      lo_theta = theta, lo_z = z;
-    } else {
-      close(theta, z);
-    }
-    inside = next_inside;
+  // Compression zones: where (averaged) tau2 < 0. Wrinkled zones: where more than half the
+  // law's evaluations about the point are wrinkled or slack.
+  negative_zones(p, tau2_window > 0 ? moving_average(p.tau2, tau2_window) : p.tau2,
+                 m.compression_theta, m.compression_z);
+  if (!p.wrinkled.empty()) {
+    std::vector<double> f(p.wrinkled.size());
+    for (std::size_t i = 0; i < f.size(); ++i) f[i] = 0.5 - p.wrinkled[i];
+    negative_zones(p, f, m.wrinkled_theta, m.wrinkled_z);
   }
-  if (inside) close(p.theta_over_pi[n - 1], p.z[n - 1]);
   return m;
 }
 

@@ -15,6 +15,9 @@ struct Profile {
   std::vector<double> z;
   std::vector<double> tau1;  // along the profile
   std::vector<double> tau2;  // normal to the profile plane (hoop)
+  /// Tension-field membrane: the fraction of the law's evaluations about the point that are
+  /// wrinkled or slack (0 or 1 in the axisymmetric model); empty for the plain membrane.
+  std::vector<double> wrinkled;
   int size() const { return static_cast<int>(z.size()); }
 };
 
@@ -31,6 +34,8 @@ struct ProfileMetrics {
   double tau2_min = 0;
   std::vector<Interval> compression_theta;  // theta/pi intervals where tau2 < 0
   std::vector<Interval> compression_z;      // the same intervals in z, lo < hi
+  std::vector<Interval> wrinkled_theta;     // theta/pi intervals where wrinkled > 1/2
+  std::vector<Interval> wrinkled_z;
 };
 
 /// Metrics of section 7. `tau2_window` > 0 averages tau2 over a moving window of that

@@ -69,6 +69,7 @@ nlohmann::json summary(const RunResult& r) {
   j["ca"] = s.ca;
   j["law"] = name(s.law);
   if (s.law == LawKind::Skalak) j["skalak_c"] = s.skalak_c;
+  j["membrane"] = name(s.membrane);
   j["mesh_level"] = s.mesh;
   j["outcome"] = std::string(outcome_name(r.outcome));
   j["steady_criterion"] = name(s.steady_criterion);
@@ -91,6 +92,10 @@ nlohmann::json summary(const RunResult& r) {
                   {"tau2_min", number(m.tau2_min)},
                   {"compression_theta", intervals(m.compression_theta)},
                   {"compression_z", intervals(m.compression_z)}};
+  if (s.membrane == MembraneKind::TensionField) {
+    j["metrics"]["wrinkled_theta"] = intervals(m.wrinkled_theta);
+    j["metrics"]["wrinkled_z"] = intervals(m.wrinkled_z);
+  }
   for (const auto& [name, value] : r.extra_metrics) j["metrics"][name] = number(value);
   j["mesh"] = {{"capsule_nodes", r.capsule_nodes},
                {"capsule_elements", r.capsule_elements},

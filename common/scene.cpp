@@ -33,6 +33,8 @@ const Names<SceneKind> kScenes = {{SceneKind::Pore, "pore"},
                                   {SceneKind::Shear, "shear"},
                                   {SceneKind::Extension, "extension"}};
 const Names<LawKind> kLaws = {{LawKind::NeoHookean, "neo-hookean"}, {LawKind::Skalak, "skalak"}};
+const Names<MembraneKind> kMembranes = {{MembraneKind::Plain, "plain"},
+                                        {MembraneKind::TensionField, "tension-field"}};
 const Names<SteadyCriterion> kSteady = {{SteadyCriterion::Shape, "shape"},
                                         {SteadyCriterion::Area, "area"}};
 
@@ -74,6 +76,9 @@ std::string_view name(SceneKind s) {
 std::string_view name(LawKind l) {
   return name_in(kLaws, l);
 }
+std::string_view name(MembraneKind m) {
+  return name_in(kMembranes, m);
+}
 std::string_view name(SteadyCriterion c) {
   return name_in(kSteady, c);
 }
@@ -88,6 +93,10 @@ std::optional<SceneKind> parse_scene(std::string_view text) {
 }
 std::optional<LawKind> parse_law(std::string_view text) {
   return parse_in(kLaws, text);
+}
+
+std::optional<MembraneKind> parse_membrane(std::string_view text) {
+  return parse_in(kMembranes, text);
 }
 
 std::optional<SteadyCriterion> parse_steady_criterion(std::string_view text) {
@@ -125,6 +134,12 @@ void from_json(const nlohmann::json& j, SceneKind& e) {
 void from_json(const nlohmann::json& j, LawKind& e) {
   e = parsed_or_throw(parse_law(j.get<std::string>()), j);
 }
+void to_json(nlohmann::json& j, MembraneKind e) {
+  j = name(e);
+}
+void from_json(const nlohmann::json& j, MembraneKind& e) {
+  e = parsed_or_throw(parse_membrane(j.get<std::string>()), j);
+}
 void to_json(nlohmann::json& j, SteadyCriterion e) {
   j = name(e);
 }
@@ -133,9 +148,9 @@ void from_json(const nlohmann::json& j, SteadyCriterion& e) {
 }
 
 // The persisted fields (all but the output folder and --quiet), listed once for both ways.
-NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(Scene, model, pore, scene, law, skalak_c, size_ratio, ca, mesh,
-                                   t_end, dt, threads, entrance_b, steady_criterion, steady_tol,
-                                   wall_mesh, steady_solve)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(Scene, model, pore, scene, law, skalak_c, membrane, size_ratio,
+                                   ca, mesh, t_end, dt, threads, entrance_b, steady_criterion,
+                                   steady_tol, wall_mesh, steady_solve)
 
 std::string scene_to_json(const Scene& s) {
   return nlohmann::json(s).dump();

@@ -23,22 +23,26 @@ std::string_view name(ModelKind m);        // axisym | 3d | auto
 std::string_view name(PoreKind p);         // circle | square
 std::string_view name(SceneKind s);        // pore | entrance | shear | extension
 std::string_view name(LawKind l);          // neo-hookean | skalak
+std::string_view name(MembraneKind m);     // plain | tension-field
 std::string_view name(SteadyCriterion c);  // shape | area
 std::optional<ModelKind> parse_model(std::string_view text);
 std::optional<PoreKind> parse_pore(std::string_view text);
 std::optional<SceneKind> parse_scene(std::string_view text);
 std::optional<LawKind> parse_law(std::string_view text);
+std::optional<MembraneKind> parse_membrane(std::string_view text);
 std::optional<SteadyCriterion> parse_steady_criterion(std::string_view text);
 // JSON as the names above; from_json throws on an unknown name.
 void to_json(nlohmann::json& j, ModelKind e);
 void to_json(nlohmann::json& j, PoreKind e);
 void to_json(nlohmann::json& j, SceneKind e);
 void to_json(nlohmann::json& j, LawKind e);
+void to_json(nlohmann::json& j, MembraneKind e);
 void to_json(nlohmann::json& j, SteadyCriterion e);
 void from_json(const nlohmann::json& j, ModelKind& e);
 void from_json(const nlohmann::json& j, PoreKind& e);
 void from_json(const nlohmann::json& j, SceneKind& e);
 void from_json(const nlohmann::json& j, LawKind& e);
+void from_json(const nlohmann::json& j, MembraneKind& e);
 void from_json(const nlohmann::json& j, SteadyCriterion& e);
 
 struct Scene {
@@ -47,6 +51,8 @@ struct Scene {
   SceneKind scene = SceneKind::Pore;
   LawKind law = LawKind::NeoHookean;
   double skalak_c = 1.0;
+  /// Plain (the paper's) or tension-field (relaxed, no compression: DESIGN section 13).
+  MembraneKind membrane = MembraneKind::Plain;
   double size_ratio = 1.1;  // a / ell
   double ca = 0.05;         // mu V / G_s (or mu rate a / G_s unbounded)
   int mesh = 3;             // resolution level 1..5

@@ -49,6 +49,7 @@ common::Scene case_scene(const common::Scene& base, const ChartCase& c) {
   s.ca = c.ca;
   s.law = base.law;
   s.skalak_c = base.skalak_c;
+  s.membrane = base.membrane;
   s.t_end = base.t_end;
   s.mesh = c.model == "3d" ? base.mesh : 3;
   s.threads = 1;
@@ -65,9 +66,10 @@ std::string case_command(const std::string& program, const common::Scene& base,
   std::ostringstream cmd;
   cmd << "'" << program << "' run --quiet --model " << c.model << " --pore circle --size-ratio "
       << exact_number(s.size_ratio) << " --ca " << exact_number(s.ca) << " --law "
-      << common::name(s.law) << " --skalak-c " << exact_number(s.skalak_c) << " --t-end "
-      << exact_number(s.t_end) << " --mesh " << s.mesh << " --threads " << s.threads << " --out '"
-      << (c.dir / "partial").string() << "' > '" << (c.dir / "run.log").string() << "' 2>&1";
+      << common::name(s.law) << " --skalak-c " << exact_number(s.skalak_c) << " --membrane "
+      << common::name(s.membrane) << " --t-end " << exact_number(s.t_end) << " --mesh " << s.mesh
+      << " --threads " << s.threads << " --out '" << (c.dir / "partial").string() << "' > '"
+      << (c.dir / "run.log").string() << "' 2>&1";
   return cmd.str();
 }
 

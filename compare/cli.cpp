@@ -29,6 +29,9 @@ const std::vector<SceneField>& scene_fields() {
       {"law", "--law", ValueKind::Name, "neo-hookean", "neo-hookean | skalak"},
       {"skalak_c", "--skalak-c", ValueKind::Number, "1",
        "Skalak area parameter C (K_s = G_s (1 + 2C)), in (0, 100]"},
+      {"membrane", "--membrane", ValueKind::Name, "plain",
+       "plain (the law as it is, compression included: the paper's) | tension-field (the "
+       "relaxed law: wrinkled where the plain one is compressed, no compression)"},
       {"mesh", "--mesh", ValueKind::Integer, "3",
        "resolution level 1..5 (axisym: 8 * 2^level meridian elements; 3D: icosahedron "
        "subdivisions)"},
@@ -98,9 +101,12 @@ std::optional<common::ValidationError> to_scene(const RawScene& raw, common::Sce
   if (!scene) return E{"--scene", text("scene"), "pore, entrance, shear, extension"};
   const auto law = common::parse_law(text("law"));
   if (!law) return E{"--law", text("law"), "neo-hookean, skalak"};
+  const auto membrane = common::parse_membrane(text("membrane"));
+  if (!membrane) return E{"--membrane", text("membrane"), "plain, tension-field"};
   const auto steady = common::parse_steady_criterion(text("steady_criterion"));
   if (!steady) return E{"--steady-criterion", text("steady_criterion"), "shape, area"};
   s.model = *model, s.pore = *pore, s.scene = *scene, s.law = *law;
+  s.membrane = *membrane;
   s.steady_criterion = *steady;
   s.steady_solve = text("steady_solve") == "true";
   s.quiet = raw.quiet;
@@ -209,6 +215,7 @@ std::vector<std::pair<std::string, std::string>> result_keys(const common::Scene
           {"--ca", n(s.ca)},
           {"--law", std::string(common::name(s.law))},
           {"--skalak-c", n(s.skalak_c)},
+          {"--membrane", std::string(common::name(s.membrane))},
           {"--mesh", std::to_string(s.mesh)},
           {"--t-end", n(s.t_end)},
           {"--dt", n(s.dt)},

@@ -23,8 +23,8 @@ class CompareCommand final : public Subcommand {
     app = parent.add_subcommand(
         "compare", "run the axisymmetric and 3D models on one circular-pore scene and compare");
     raw_.values["mesh"] = "2", raw_.values["threads"] = "2", raw_.values["model"] = "3d";
-    add_scene_options(app, raw_,
-                      {"size_ratio", "ca", "mesh", "law", "skalak_c", "t_end", "threads"});
+    add_scene_options(
+        app, raw_, {"size_ratio", "ca", "mesh", "law", "skalak_c", "membrane", "t_end", "threads"});
     app->add_flag("--chart", chart_,
                   "chart both models over a comma-separated --ca list (one process per case)");
     app->add_option("--jobs", jobs_, "--chart: cases run at once, 1..64")
@@ -53,8 +53,8 @@ class CompareCommand final : public Subcommand {
     if (chart_) return chart();
     if (const std::string e =
             unused_option(*app,
-                          {"--size-ratio", "--ca", "--mesh", "--law", "--skalak-c", "--t-end",
-                           "--threads", "--out", "--quiet"},
+                          {"--size-ratio", "--ca", "--mesh", "--law", "--skalak-c", "--membrane",
+                           "--t-end", "--threads", "--out", "--quiet"},
                           "plain compare");
         !e.empty())
       return input_error("compare", e);
@@ -72,7 +72,7 @@ class CompareCommand final : public Subcommand {
     if (const std::string e =
             unused_option(*app,
                           {"--camax", "--size-ratios", "--levels", "--tol", "--ca", "--law",
-                           "--skalak-c", "--t-end", "--out", "--quiet"},
+                           "--skalak-c", "--membrane", "--t-end", "--out", "--quiet"},
                           "compare --camax");
         !e.empty())
       return input_error("compare", e);
@@ -120,10 +120,11 @@ class CompareCommand final : public Subcommand {
 
   int chart() {
     // Each case runs one thread (--jobs of them at once).
-    if (const std::string e = unused_option(*app,
-                                            {"--chart", "--jobs", "--size-ratio", "--ca", "--mesh",
-                                             "--law", "--skalak-c", "--t-end", "--out", "--quiet"},
-                                            "compare --chart");
+    if (const std::string e =
+            unused_option(*app,
+                          {"--chart", "--jobs", "--size-ratio", "--ca", "--mesh", "--law",
+                           "--skalak-c", "--membrane", "--t-end", "--out", "--quiet"},
+                          "compare --chart");
         !e.empty())
       return input_error("compare", e);
     // Each Ca of the list validated as a scene of its own.

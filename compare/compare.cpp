@@ -79,6 +79,7 @@ nlohmann::json comparison_json(const common::Scene& base, const common::Scene& s
   j["size_ratio"] = base.size_ratio;
   j["ca"] = base.ca;
   j["law"] = common::name(base.law);
+  j["membrane"] = common::name(base.membrane);
   j["mesh_levels"] = {{"axisym", sa.mesh}, {"threed", s3.mesh}};
   j["profile_distance"] = finite_or_null(a.profile_distance);
   j["cross_section_deviation"] = finite_or_null(a.cross_section_deviation);

@@ -162,6 +162,25 @@ TEST(Profile, CompressionAtBothEnds) {
   EXPECT_LT(m.compression_theta[0].hi, m.compression_theta[1].lo);
 }
 
+TEST(Profile, WrinkledZonesWhereMostEvaluationsAreWrinkled) {
+  // Fractions crossing 1/2 between nodes: edges at the linear crossing, as for tau2.
+  Profile p;
+  p.theta_over_pi = {0.0, 0.2, 0.4, 0.6, 1.0};
+  p.y = {0.0, 0.5, 0.9, 0.7, 0.0};
+  p.z = {1.0, 0.8, 0.1, -0.4, -0.9};
+  p.tau1 = {1, 1, 1, 1, 1};
+  p.tau2 = {1, 1, 0, 0, 1};
+  p.wrinkled = {0.0, 0.0, 1.0, 1.0, 0.25};  // 1/2 at 0.2 + 0.2 / 2 and 0.6 + 0.4 * 2 / 3
+  const ProfileMetrics m = profile_metrics(p);
+  ASSERT_EQ(m.wrinkled_theta.size(), 1u);
+  EXPECT_NEAR(m.wrinkled_theta[0].lo, 0.3, 1e-15);
+  EXPECT_NEAR(m.wrinkled_theta[0].hi, 0.6 + 0.4 * 2 / 3.0, 1e-15);
+  EXPECT_NEAR(m.wrinkled_z[0].hi, 0.45, 1e-15);
+  EXPECT_TRUE(m.compression_theta.empty());  // tau2 = 0 is not compression
+  p.wrinkled.clear();                        // plain membrane: no wrinkled zones
+  EXPECT_TRUE(profile_metrics(p).wrinkled_theta.empty());
+}
+
 TEST(Profile, MovingAverageRemovesGridOscillation) {
   // The 3D model's tau2 oscillates about the mean with the grid period: a raw zero search
   // finds many zones, the averaged one finds the true zone (shifted by half a point at most).

@@ -58,6 +58,10 @@ TEST(Scene, Names) {
   for (SceneKind c : {SceneKind::Pore, SceneKind::Entrance, SceneKind::Shear, SceneKind::Extension})
     EXPECT_EQ(parse_scene(name(c)), c);
   for (LawKind l : {LawKind::NeoHookean, LawKind::Skalak}) EXPECT_EQ(parse_law(name(l)), l);
+  for (MembraneKind m : {MembraneKind::Plain, MembraneKind::TensionField})
+    EXPECT_EQ(parse_membrane(name(m)), m);
+  EXPECT_EQ(name(MembraneKind::TensionField), "tension-field");
+  EXPECT_FALSE(parse_membrane("tension_field"));
   EXPECT_EQ(name(ModelKind::ThreeD), "3d");
   EXPECT_EQ(name(LawKind::NeoHookean), "neo-hookean");
   EXPECT_FALSE(parse_model("2d"));
@@ -71,6 +75,7 @@ TEST(Scene, Names) {
 TEST(Scene, JsonRoundTripAndUnknownNames) {
   Scene s;
   s.model = ModelKind::ThreeD, s.pore = PoreKind::Square, s.law = LawKind::Skalak, s.ca = 0.1125;
+  s.membrane = MembraneKind::TensionField;
   const std::string text = scene_to_json(s);
   EXPECT_NE(text.find("\"model\":\"3d\""), std::string::npos) << text;
   const auto back = scene_from_json(text);
@@ -78,6 +83,7 @@ TEST(Scene, JsonRoundTripAndUnknownNames) {
   EXPECT_EQ(back->model, ModelKind::ThreeD);
   EXPECT_EQ(back->pore, PoreKind::Square);
   EXPECT_EQ(back->law, LawKind::Skalak);
+  EXPECT_EQ(back->membrane, MembraneKind::TensionField);
   EXPECT_EQ(back->ca, 0.1125);
   // A damaged name is refused, never read as the first enum value.
   std::string bad = text;

@@ -8,7 +8,8 @@ namespace capsule::threed {
 
 std::vector<CutPoint> plane_cut(const SurfaceMesh& m, const Points& x,
                                 const std::vector<Eigen::Matrix3d>& node_tau,
-                                const Eigen::Vector3d& n, double offset, int sub) {
+                                const Eigen::Vector3d& n, double offset, int sub,
+                                const std::vector<double>& node_wrinkled) {
   std::vector<CutPoint> out;
   auto at = [&](const std::array<int, 6>& t, double xi, double eta) {
     const P2Basis b = p2_basis(xi, eta);
@@ -16,6 +17,10 @@ std::vector<CutPoint> plane_cut(const SurfaceMesh& m, const Points& x,
                Eigen::Matrix3d::Zero()};
     if (!node_tau.empty())
       p.tau = p2_sum(b.n, [&](int i) -> const Eigen::Matrix3d& { return node_tau[t[i]]; });
+    // A fraction in [0, 1]: linear from the three vertices, where P2 weights could leave it.
+    if (!node_wrinkled.empty())
+      p.wrinkled = (1 - xi - eta) * node_wrinkled[t[0]] + xi * node_wrinkled[t[1]] +
+                   eta * node_wrinkled[t[2]];
     return p;
   };
   for (const auto& t : m.tri) {
@@ -36,7 +41,8 @@ std::vector<CutPoint> plane_cut(const SurfaceMesh& m, const Points& x,
             const int l = (k + 1) % 3;
             if ((d[k] < 0) != (d[l] < 0)) {
               const double s = d[k] / (d[k] - d[l]);
-              out.push_back({(1 - s) * c[k].x + s * c[l].x, (1 - s) * c[k].tau + s * c[l].tau});
+              out.push_back({(1 - s) * c[k].x + s * c[l].x, (1 - s) * c[k].tau + s * c[l].tau,
+                             (1 - s) * c[k].wrinkled + s * c[l].wrinkled});
             }
           }
         }
@@ -45,8 +51,10 @@ std::vector<CutPoint> plane_cut(const SurfaceMesh& m, const Points& x,
 }
 
 common::Profile yz_profile(const SurfaceMesh& m, const Points& x,
-                           const std::vector<Eigen::Matrix3d>& node_tau, double zc) {
-  std::vector<CutPoint> pts = plane_cut(m, x, node_tau, Eigen::Vector3d::UnitX(), 0.0);
+                           const std::vector<Eigen::Matrix3d>& node_tau, double zc,
+                           const std::vector<double>& node_wrinkled) {
+  std::vector<CutPoint> pts =
+      plane_cut(m, x, node_tau, Eigen::Vector3d::UnitX(), 0.0, 6, node_wrinkled);
   std::erase_if(pts, [](const CutPoint& p) { return p.x.y() < 0.0; });
   auto theta = [zc](const CutPoint& p) { return std::atan2(p.x.y(), p.x.z() - zc); };
   std::sort(pts.begin(), pts.end(),
@@ -66,6 +74,7 @@ common::Profile yz_profile(const SurfaceMesh& m, const Points& x,
     prof.z.push_back(u[i].x.z() - zc);
     prof.tau1.push_back(t.dot(u[i].tau * t));
     prof.tau2.push_back(u[i].tau(0, 0));
+    if (!node_wrinkled.empty()) prof.wrinkled.push_back(u[i].wrinkled);
   }
   return prof;
 }

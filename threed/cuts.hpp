@@ -13,18 +13,22 @@ namespace capsule::threed {
 struct CutPoint {
   Eigen::Vector3d x;
   Eigen::Matrix3d tau;  // Cauchy tension tensor interpolated from the nodes
+  double wrinkled = 0;  // node_wrinkled interpolated (linearly, from the vertices)
 };
 
 /// Points where the surface meets the plane n . x = offset, from each element split into
 /// sub^2 flat pieces in its reference triangle.
 std::vector<CutPoint> plane_cut(const SurfaceMesh& m, const Points& x,
                                 const std::vector<Eigen::Matrix3d>& node_tau,
-                                const Eigen::Vector3d& n, double offset, int sub = 6);
+                                const Eigen::Vector3d& n, double offset, int sub = 6,
+                                const std::vector<double>& node_wrinkled = {});
 
 /// The yz profile (x = 0, y >= 0) about the centroid height zc, ordered by theta: tau1
 /// along the profile, tau2 = tau_xx normal to the profile plane.
+/// `node_wrinkled` (tension-field membrane) fills Profile::wrinkled.
 common::Profile yz_profile(const SurfaceMesh& m, const Points& x,
-                           const std::vector<Eigen::Matrix3d>& node_tau, double zc);
+                           const std::vector<Eigen::Matrix3d>& node_tau, double zc,
+                           const std::vector<double>& node_wrinkled = {});
 
 /// The z = zc cross-section as (x, y) points ordered by polar angle.
 std::vector<std::array<double, 2>> cross_section(const SurfaceMesh& m, const Points& x, double zc);

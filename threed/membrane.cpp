@@ -234,4 +234,24 @@ std::vector<Eigen::Matrix3d> MembraneFE::node_tensions(const Points& x) const {
   return tau;
 }
 
+std::vector<double> MembraneFE::node_wrinkled(const Points& x) const {
+  if (law_.membrane != common::MembraneKind::TensionField) return {};
+  std::vector<double> w(x.rows(), 0.0);
+  std::vector<int> count(x.rows(), 0);
+  for (int e = 0; e < ref_.elements(); ++e) {
+    const auto& t = ref_.tri[e];
+    for (int node = 0; node < 6; ++node) {
+      const P2Basis b = p2_basis(kP2Nodes[node][0], kP2Nodes[node][1]);
+      const Eigen::Matrix2d gref = metric(tangents(ref_.x, t, b));
+      const auto [a, c] =
+          principal_squares(strain(gref.inverse(), gref.determinant(), tangents(x, t, b)));
+      w[t[node]] +=
+          law_.state(std::sqrt(a), std::sqrt(c)) == common::TensionState::Taut ? 0.0 : 1.0;
+      ++count[t[node]];
+    }
+  }
+  for (int i = 0; i < x.rows(); ++i) w[i] /= count[i];
+  return w;
+}
+
 }  // namespace capsule::threed

@@ -38,6 +38,9 @@ class MembraneFE {
   /// Cauchy tension tensor (units G_s), tangent to the surface, at a node, averaged over
   /// the elements that share it.
   std::vector<Eigen::Matrix3d> node_tensions(const Points& x) const;
+  /// Tension-field membrane: at each node, the fraction of its elements in which the law is
+  /// wrinkled or slack there (empty for the plain membrane).
+  std::vector<double> node_wrinkled(const Points& x) const;
 
   const SurfaceMesh& reference() const { return ref_; }
 

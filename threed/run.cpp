@@ -32,6 +32,7 @@ ModelOptions model_options(const common::Scene& s) {
   o.ca = s.ca;
   o.law.kind = s.law;
   o.law.skalak_c = s.skalak_c;
+  o.law.membrane = s.membrane;
   o.level = s.mesh;
   o.volume_correction = true;
   return o;
@@ -248,7 +249,7 @@ void final_shape(const Model& model, const Points& x, common::RunResult& res) {
   m.x = x;
   const std::vector<Eigen::Matrix3d> tau = model.membrane().node_tensions(x);
   const double zc = volume_centroid(m, x).z();
-  res.profile = yz_profile(m, x, tau, zc);
+  res.profile = yz_profile(m, x, tau, zc, model.membrane().node_wrinkled(x));
   // tau2 oscillates about zero where the 3D membrane is compressed (section 3.1): the
   // compression zone uses tau2 averaged over about two element sizes.
   const int window = 12;
