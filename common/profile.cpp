@@ -103,32 +103,57 @@ ProfileMetrics profile_metrics(const Profile& p, int tau2_window) {
   return m;
 }
 
-double profile_distance(const Profile& a, const Profile& b) {
+namespace {
+
+void check_distance_input(const Profile& a, const Profile& b) {
   if (a.size() < 1 || b.size() < 1 || a.y.size() != a.z.size() || b.y.size() != b.z.size())
     throw std::invalid_argument("profile_distance: empty or inconsistent profile");
+}
+
+// Distance from point i of a to the polyline through the points of b.
+double distance_to(const Profile& a, int i, const Profile& b) {
+  if (b.size() == 1) return std::hypot(a.y[i] - b.y[0], a.z[i] - b.z[0]);
+  double best = std::numeric_limits<double>::infinity();
+  for (int j = 0; j + 1 < b.size(); ++j)
+    best = std::min(best,
+                    point_segment_distance(a.y[i], a.z[i], b.y[j], b.z[j], b.y[j + 1], b.z[j + 1]));
+  return best;
+}
+
+bool inside_any(double z, const std::vector<Interval>& zones) {
+  return std::any_of(zones.begin(), zones.end(),
+                     [&](const Interval& i) { return z >= i.lo && z <= i.hi; });
+}
+
+}  // namespace
+
+double profile_distance(const Profile& a, const Profile& b) {
+  check_distance_input(a, b);
   double worst = 0.0;
-  for (int i = 0; i < a.size(); ++i) {
-    double best = std::numeric_limits<double>::infinity();
-    if (b.size() == 1) best = std::hypot(a.y[i] - b.y[0], a.z[i] - b.z[0]);
-    for (int j = 0; j + 1 < b.size(); ++j)
-      best = std::min(
-          best, point_segment_distance(a.y[i], a.z[i], b.y[j], b.z[j], b.y[j + 1], b.z[j + 1]));
-    worst = std::max(worst, best);
-  }
+  for (int i = 0; i < a.size(); ++i) worst = std::max(worst, distance_to(a, i, b));
   return worst;
 }
 
 double profile_distance_outside(const Profile& a, const Profile& b,
                                 const std::vector<Interval>& skip_z) {
-  Profile kept;
-  for (int i = 0; i < a.size(); ++i) {
-    const bool skipped = std::any_of(skip_z.begin(), skip_z.end(), [&](const Interval& z) {
-      return a.z[i] >= z.lo && a.z[i] <= z.hi;
-    });
-    if (skipped) continue;
-    kept.y.push_back(a.y[i]), kept.z.push_back(a.z[i]);
-  }
-  return kept.y.empty() ? NAN : profile_distance(kept, b);
+  check_distance_input(a, b);
+  double worst = NAN;
+  for (int i = 0; i < a.size(); ++i)
+    if (!inside_any(a.z[i], skip_z)) worst = std::fmax(worst, distance_to(a, i, b));
+  return worst;
+}
+
+double profile_rms_distance_inside(const Profile& a, const Profile& b,
+                                   const std::vector<Interval>& zones_z) {
+  check_distance_input(a, b);
+  double sum2 = 0.0;
+  int n = 0;
+  for (int i = 0; i < a.size(); ++i)
+    if (inside_any(a.z[i], zones_z)) {
+      const double d = distance_to(a, i, b);
+      sum2 += d * d, ++n;
+    }
+  return n > 0 ? std::sqrt(sum2 / n) : NAN;
 }
 
 }  // namespace capsule::common

@@ -53,5 +53,9 @@ double profile_distance(const Profile& a, const Profile& b);
 /// folds and the two models need not coincide (the reference paper's section 3.1).
 double profile_distance_outside(const Profile& a, const Profile& b,
                                 const std::vector<Interval>& skip_z);
+/// RMS of the distance to the polyline of `b` over the points of `a` whose z lies inside an
+/// interval of `zones_z` (NaN when none does): e.g. the gap in the compression zone.
+double profile_rms_distance_inside(const Profile& a, const Profile& b,
+                                   const std::vector<Interval>& zones_z);
 
 }  // namespace capsule::common

@@ -235,6 +235,22 @@ TEST(Profile, DistanceOutsideSkippedZones) {
   EXPECT_TRUE(std::isnan(profile_distance_outside(bumped, a, {{-2.0, 2.0}})));
 }
 
+TEST(Profile, RmsDistanceInsideZones) {
+  // A unit semicircle whose points with z in [-0.3, 0.2] moved out radially by d, against
+  // the unit semicircle: the RMS gap inside that zone is d, the largest one outside it 0 (to
+  // the chord error of the finer polyline, 1 - cos(pi / 800) = 8e-6).
+  Profile a = semicircle(1.0, 200);
+  const Profile b = semicircle(1.0, 400);
+  const double d = 0.01;
+  for (int k = 0; k <= 200; ++k)
+    if (a.z[k] >= -0.3 && a.z[k] <= 0.2) a.y[k] *= 1 + d, a.z[k] *= 1 + d;
+  const std::vector<Interval> zone = {{-0.3, 0.2}};
+  EXPECT_NEAR(profile_rms_distance_inside(a, b, zone), d, 1e-5);
+  EXPECT_NEAR(profile_distance_outside(a, b, zone), 0.0, 1e-5);
+  EXPECT_NEAR(profile_distance(a, b), d, 1e-5);
+  EXPECT_TRUE(std::isnan(profile_rms_distance_inside(a, b, {{5.0, 6.0}})));
+}
+
 TEST(Profile, RejectsInconsistentColumns) {
   Profile p = semicircle(1.0, 10);
   p.tau2.pop_back();

@@ -9,8 +9,10 @@
 #include <numbers>
 
 #include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
 
 #include "common/convergence.hpp"
+#include "threed/cuts.hpp"
 #include "threed/membrane.hpp"
 #include "threed/mesh.hpp"
 
@@ -153,6 +155,25 @@ TEST(MembraneFE, TensionFieldUniaxialStretchMatchesTheLaw) {
   EXPECT_NEAR(e1.dot(tau * e1), tau1, 1e-3 * tau1);
   EXPECT_NEAR(e2.dot(tau * e2), 0.0, 1e-2 * tau1);
   EXPECT_NEAR(e1.dot(tau * e2), 0.0, 1e-2 * tau1);
+}
+
+TEST(Cuts, YzProfileReachesThePoles) {
+  // A sphere turned so that no node lies on the plane x = 0 or on the axis: the profile
+  // still runs from pole to pole (L = 2 a to the P2 geometry error), where the cut points
+  // of the elements stop up to a sub-element short of the axis.
+  SurfaceMesh m = icosphere(2, 1.0);
+  const Eigen::Matrix3d r = (Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitX()) *
+                             Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()))
+                                .toRotationMatrix();
+  m.x = m.x * r.transpose();
+  const common::Profile p = yz_profile(m, m.x, {}, 0.0);
+  EXPECT_EQ(p.y.front(), 0.0);
+  EXPECT_EQ(p.y.back(), 0.0);
+  EXPECT_NEAR(p.z.front(), 1.0, 1e-3);
+  EXPECT_NEAR(p.z.back(), -1.0, 1e-3);
+  EXPECT_NEAR(p.theta_over_pi.front(), 0.0, 1e-12);
+  EXPECT_NEAR(p.theta_over_pi.back(), 1.0, 1e-12);
+  EXPECT_GT(p.y[1], 0.0);
 }
 
 TEST(MembraneFE, FreeMembraneHasNoNetForceOrTorque) {

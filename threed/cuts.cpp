@@ -55,13 +55,31 @@ common::Profile yz_profile(const SurfaceMesh& m, const Points& x,
                            const std::vector<double>& node_wrinkled) {
   std::vector<CutPoint> pts =
       plane_cut(m, x, node_tau, Eigen::Vector3d::UnitX(), 0.0, 6, node_wrinkled);
-  std::erase_if(pts, [](const CutPoint& p) { return p.x.y() < 0.0; });
   auto theta = [zc](const CutPoint& p) { return std::atan2(p.x.y(), p.x.z() - zc); };
   std::sort(pts.begin(), pts.end(),
             [&](const CutPoint& a, const CutPoint& b) { return theta(a) < theta(b); });
+  // The poles: where the closed cut crosses the axis y = 0, between the neighbours of
+  // theta = 0 (front) and theta = +-pi (rear), interpolated linearly in y. The cut of an
+  // element rarely falls on the axis itself, so without them the profile would start and
+  // end up to a sub-element short of the poles (L too short by 0.007 at level 2).
+  auto crossing = [](const CutPoint& a, const CutPoint& b) {
+    const double s = a.x.y() / (a.x.y() - b.x.y());
+    CutPoint c{(1 - s) * a.x + s * b.x, (1 - s) * a.tau + s * b.tau,
+               (1 - s) * a.wrinkled + s * b.wrinkled};
+    c.x.y() = 0.0;
+    return c;
+  };
+  const auto first_up =
+      std::find_if(pts.begin(), pts.end(), [](const CutPoint& p) { return p.x.y() >= 0.0; });
+  std::vector<CutPoint> half;
+  if (first_up != pts.begin() && first_up != pts.end() && first_up->x.y() > 0.0)
+    half.push_back(crossing(*(first_up - 1), *first_up));
+  half.insert(half.end(), first_up, pts.end());
+  if (pts.size() > 2 && pts.back().x.y() > 0.0 && pts.front().x.y() < 0.0)
+    half.push_back(crossing(pts.back(), pts.front()));
   // Each crossing is found once from either side of a shared sub-triangle edge.
   std::vector<CutPoint> u;
-  for (const CutPoint& p : pts)
+  for (const CutPoint& p : half)
     if (u.empty() || (p.x - u.back().x).norm() > 1e-9) u.push_back(p);
   common::Profile prof;
   for (std::size_t i = 0; i < u.size(); ++i) {
