@@ -154,8 +154,10 @@ SteadyStability stability(KrylovStep& k, const VectorXd& y, const VectorXd& g,
   const Eigen::Index n = y.size();
   LinearisedStep op(k, y, g, dtau, neutral);  // neutral: orthonormal (neutral_basis)
   // Only the sign of the rightmost real part matters: a few eigenvalues to 1e-4 (each
-  // operation is a GMRES solve, about 25 right-hand sides in 3D).
-  const Eigen::Index nev = std::min<Eigen::Index>(3, n - 2), ncv = std::min<Eigen::Index>(10, n);
+  // operation is a GMRES solve, about 25 right-hand sides in 3D). A subspace of 20: the
+  // tension-field membrane has a cluster of nearly neutral modes (mu near 1), which a
+  // subspace of 10 separated only after 155 operations at level 3 (23 min).
+  const Eigen::Index nev = std::min<Eigen::Index>(3, n - 2), ncv = std::min<Eigen::Index>(20, n);
   Spectra::GenEigsSolver<LinearisedStep> eigs(op, nev, ncv);
   eigs.init();
   eigs.compute(Spectra::SortRule::LargestMagn, 30, 1e-4);

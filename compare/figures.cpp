@@ -111,12 +111,18 @@ std::vector<Figure> profile_figures(const std::vector<Series>& series, const std
   auto zones = [&metrics](const char* key) {
     return shading(metrics.value(key, nlohmann::json::array()));
   };
+  // The tension-field membrane has no compression: its zones are where it is wrinkled.
+  const bool wrinkled = metrics.contains("wrinkled_z");
+  const std::string what =
+      std::string(wrinkled ? "wrinkled, tension-field" : "compression, tau_2 < 0") +
+      (ref.value("model", "axisym") == "3d" ? ", 3D" : ", axisymmetric");
   std::vector<Figure> figs;
   figs.push_back({"fig5a",
                   {{"TITLE", title},
                    {"UNIT", u},
                    {"PORE", pore ? "1" : "0"},
-                   {"SHADING", zones("compression_z")},
+                   {"SHADING", zones(wrinkled ? "wrinkled_z" : "compression_z")},
+                   {"ZONES", what},
                    {"PROFILES", profile_clauses(series, "3", "2", true, "")}}});
   if (cross_section)
     figs.push_back(
@@ -127,7 +133,8 @@ std::vector<Figure> profile_figures(const std::vector<Series>& series, const std
   figs.push_back(
       {"fig6",
        {{"TITLE", title},
-        {"SHADING", zones("compression_theta")},
+        {"SHADING", zones(wrinkled ? "wrinkled_theta" : "compression_theta")},
+        {"ZONES", what},
         {"TENSIONS", profile_clauses(series, "1", "4", false, ", {/Symbol t}_1") + ", \\\n     " +
                          profile_clauses(series, "1", "5", false, ", {/Symbol t}_2", true)}}});
   return figs;
@@ -257,6 +264,11 @@ double radius_at_z0_csv(const fs::path& profile_csv) {
   common::Profile p;
   p.theta_over_pi = c[0], p.y = c[1], p.z = c[2];
   return radius_at_z0(p);
+}
+
+common::Profile read_profile_csv(const fs::path& profile_csv) {
+  const auto c = read_csv_columns(profile_csv, 5);
+  return {c[0], c[1], c[2], c[3], c[4], {}};
 }
 
 std::vector<std::vector<double>> read_csv_columns(const fs::path& file, std::size_t n) {

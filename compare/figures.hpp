@@ -36,6 +36,8 @@ double radius_at_z0(const common::Profile& p);
 
 /// The same from a profile.csv file (theta_over_pi, y, z, ...).
 double radius_at_z0_csv(const std::filesystem::path& profile_csv);
+/// The first five columns of a run's profile.csv (theta/pi, y, z, tau1, tau2) as a Profile.
+common::Profile read_profile_csv(const std::filesystem::path& profile_csv);
 
 /// The first n columns of a CSV file with a header line; rows with fewer are skipped.
 std::vector<std::vector<double>> read_csv_columns(const std::filesystem::path& file, std::size_t n);

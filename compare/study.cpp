@@ -5,7 +5,9 @@
 //              converged under mesh refinement (the near-singular wall integrals).
 //   folds:     the 3D hoop tension in the compression zone oscillates about zero with a
 //              wavelength tied to the mesh (the paper, section 3.1: about twice the grid
-//              spacing, halving when the number of elements is doubled).
+//              spacing, halving when the number of elements is doubled); beside it the
+//              tension-field membrane (no folds), and which axisymmetric model (plain or
+//              tension-field) each 3D run is closest to.
 // Each writes <name>.csv, <name>.gp and <name>.{png,pdf} into its folder and keeps every
 // run in a subfolder, so that an interrupted study resumes where it stopped.
 
@@ -440,16 +442,24 @@ int film_study(bool quick, const fs::path& out) {
 // ---------------------------------------------------------------- folds
 
 struct FoldsRow {
+  bool tension_field = false;
   int level = 0;
   double dh = 0;
   int sign_changes = 0;
   double zone_arclength = 0, wavelength = NAN;  // along the yz profile, in R
   int mode = 0;                                 // dominant azimuthal mode at z = 0
   double mode_amplitude = 0, tau2_rms = 0, seconds = 0;
+  double cross_rms = NAN;  // RMS of r about its mean on the z = 0 cross-section
+  double tau2_min = NAN, length = NAN, velocity = NAN, pressure_drop = NAN, tau1_max = NAN;
+  // Against the axisymmetric plain and tension-field runs: the RMS gap over the plain
+  // compression zone, the whole-profile distance and the rear pole difference.
+  double zone_gap[2] = {NAN, NAN}, distance[2] = {NAN, NAN}, rear[2] = {NAN, NAN};
 };
 
 // The dominant azimuthal mode (>= 2) of r(phi) on a z = 0 cross-section and its amplitude:
-// r resampled on a uniform grid in phi, then its discrete Fourier amplitudes.
+// r resampled on a uniform grid in phi, then its discrete Fourier amplitudes; and the RMS of
+// r about its mean over the outer loop (points beyond half the largest radius, as the run's
+// fold report: an inner loop, where the cut also meets a rear dimple, is left out).
 void dominant_mode(const fs::path& cross_section_csv, FoldsRow& f) {
   const auto c = read_csv_columns(cross_section_csv, 2);
   const int m = 512;
@@ -458,6 +468,11 @@ void dominant_mode(const fs::path& cross_section_csv, FoldsRow& f) {
     for (std::size_t i = 0; i < c[0].size(); ++i)
       rp.push_back({std::atan2(c[1][i], c[0][i]), std::hypot(c[0][i], c[1][i])});
     std::sort(rp.begin(), rp.end());
+    double outer = 0.0, sum = 0.0, sum2 = 0.0, n = 0.0;
+    for (const auto& p : rp) outer = std::max(outer, 0.5 * p.second);
+    for (const auto& p : rp)
+      if (p.second >= outer) sum += p.second, sum2 += p.second * p.second, n += 1.0;
+    f.cross_rms = std::sqrt(std::max(0.0, sum2 / n - (sum / n) * (sum / n)));
     std::vector<double> r(m);
     for (int k = 0; k < m; ++k) {
       const double phi = -std::numbers::pi + 2.0 * std::numbers::pi * k / m;
@@ -507,61 +522,151 @@ FoldsRow fold_metrics(const fs::path& dir, double zone_lo, double zone_hi, doubl
   return f;
 }
 
-// The 3D run at `level`, resumed or run, and its fold metrics in the zone [lo, hi].
-FoldsRow folds_row(int level, double ratio, double ca, double lo, double hi, const fs::path& out) {
+// An axisymmetric reference of the fold study: its profile and the compression zone in z.
+struct FoldsReference {
+  common::Profile profile;
+  std::vector<common::Interval> zone_z;
+  double length, velocity, pressure_drop, tau1_max;
+};
+
+double metric(const nlohmann::json& j, const char* key) {
+  const auto& m = j["metrics"];
+  return m.contains(key) && m[key].is_number() ? m[key].get<double>() : NAN;
+}
+
+FoldsReference folds_reference(const fs::path& dir, const common::Scene& s) {
+  const nlohmann::json j = load_or_run(dir, s);
+  FoldsReference r{read_profile_csv(dir / "profile.csv"),
+                   {},
+                   metric(j, "length"),
+                   metric(j, "velocity"),
+                   metric(j, "extra_pressure_drop"),
+                   metric(j, "tau1_max")};
+  for (const auto& z : j["metrics"]["compression_z"]) r.zone_z.push_back({z[0], z[1]});
+  return r;
+}
+
+std::string folds_folder(bool tension_field, int level) {
+  return (tension_field ? "threed_tf_l" : "threed_l") + std::to_string(level);
+}
+
+// The 3D run with the plain or the tension-field membrane at `level`, resumed or run, its
+// fold metrics in the zone [lo, hi] and its gaps to the axisymmetric references (plain, then
+// tension-field; the gap zone is the plain one's compression zone). The plain membrane is
+// time-stepped (its folds keep moving: no steady solve converges); the tension-field one
+// has no folds and is solved for directly (`run --steady`), in minutes at level 3.
+FoldsRow folds_row(bool tension_field, int level, double ratio, double ca, double lo, double hi,
+                   const FoldsReference (&ax)[2], const fs::path& out) {
   common::Scene s = reference_scene("3d", level, ratio, ca);
   s.threads = 2;
-  const fs::path dir = out / ("threed_l" + std::to_string(level));
-  std::fprintf(stderr, "study folds: 3D level %d ...\n", level);
+  if (tension_field) s.membrane = common::MembraneKind::TensionField, s.steady_solve = true;
+  const fs::path dir = out / folds_folder(tension_field, level);
+  const char* membrane = tension_field ? "tension-field" : "plain";
+  std::fprintf(stderr, "study folds: 3D %s level %d ...\n", membrane, level);
   const nlohmann::json j = load_or_run(dir, s);
   FoldsRow f = fold_metrics(dir, lo, hi, 0.005);
+  f.tension_field = tension_field;
   f.level = level, f.dh = element_size(s), f.seconds = j.value("wall_seconds", 0.0);
+  f.tau2_min = metric(j, "tau2_min"), f.length = metric(j, "length");
+  f.velocity = metric(j, "velocity"), f.pressure_drop = metric(j, "extra_pressure_drop");
+  f.tau1_max = metric(j, "tau1_max");
+  const common::Profile p = read_profile_csv(dir / "profile.csv");
+  for (int k = 0; k < 2; ++k) {
+    f.zone_gap[k] = common::profile_rms_distance_inside(p, ax[k].profile, ax[0].zone_z);
+    f.distance[k] = common::profile_distance(p, ax[k].profile);
+    f.rear[k] = p.z.back() - ax[k].profile.z.back();
+  }
   std::printf(
-      "3D level %d (dh %.4f R): tau2 over theta/pi [%.3f, %.3f]: %d sign changes "
-      "over %.3f R, wavelength %.4f R = %.2f dh, rms %.3f G_s; z = 0: mode %d, "
-      "amplitude %.4f R (%.0f s)\n",
-      level, f.dh, lo, hi, f.sign_changes, f.zone_arclength, f.wavelength, f.wavelength / f.dh,
-      f.tau2_rms, f.mode, f.mode_amplitude, f.seconds);
+      "3D %s level %d (dh %.4f R): tau2 over theta/pi [%.3f, %.3f]: %d sign changes "
+      "over %.3f R, wavelength %.4f R = %.2f dh, rms %.3f G_s, min %.4f G_s; z = 0: mode %d, "
+      "amplitude %.4f R, rms %.4f R (%.0f s)\n",
+      membrane, level, f.dh, lo, hi, f.sign_changes, f.zone_arclength, f.wavelength,
+      f.wavelength / f.dh, f.tau2_rms, f.tau2_min, f.mode, f.mode_amplitude, f.cross_rms,
+      f.seconds);
   std::fflush(stdout);
   return f;
 }
 
 void write_folds_csv(const std::vector<FoldsRow>& rows, const fs::path& out) {
-  std::vector<std::vector<double>> cols(10);
+  std::vector<std::vector<double>> cols;
   for (const FoldsRow& f : rows) {
-    const double row[] = {double(f.level),
-                          f.dh,
-                          double(f.sign_changes),
-                          f.zone_arclength,
-                          std::isfinite(f.wavelength) ? f.wavelength : 0.0,
-                          std::isfinite(f.wavelength) ? f.wavelength / f.dh : 0.0,
-                          double(f.mode),
-                          f.mode_amplitude,
-                          f.tau2_rms,
-                          f.seconds};
-    for (int k = 0; k < 10; ++k) cols[k].push_back(row[k]);
+    const std::vector<double> row = {double(f.tension_field),
+                                     double(f.level),
+                                     f.dh,
+                                     double(f.sign_changes),
+                                     f.zone_arclength,
+                                     std::isfinite(f.wavelength) ? f.wavelength : 0.0,
+                                     std::isfinite(f.wavelength) ? f.wavelength / f.dh : 0.0,
+                                     double(f.mode),
+                                     f.mode_amplitude,
+                                     f.cross_rms,
+                                     f.tau2_rms,
+                                     f.tau2_min,
+                                     f.length,
+                                     f.velocity,
+                                     f.pressure_drop,
+                                     f.tau1_max,
+                                     f.zone_gap[0],
+                                     f.zone_gap[1],
+                                     f.distance[0],
+                                     f.distance[1],
+                                     f.rear[0],
+                                     f.rear[1],
+                                     f.seconds};
+    cols.resize(row.size());
+    for (std::size_t k = 0; k < row.size(); ++k) cols[k].push_back(row[k]);
   }
   common::write_csv(
       out / "folds.csv",
-      {"mesh_level", "dh", "sign_changes", "zone_arclength", "wavelength", "wavelength_over_dh",
-       "cross_mode", "cross_amplitude", "tau2_rms", "wall_seconds"},
+      {"tension_field",   "mesh_level",         "dh",          "sign_changes",    "zone_arclength",
+       "wavelength",      "wavelength_over_dh", "cross_mode",  "cross_amplitude", "cross_rms",
+       "tau2_rms",        "tau2_min",           "length",      "velocity",        "pressure_drop",
+       "tau1_max",        "zone_gap_plain",     "zone_gap_tf", "distance_plain",  "distance_tf",
+       "rear_pole_plain", "rear_pole_tf",       "wall_seconds"},
       cols);
 }
 
-// folds.{png,pdf}: tau2 along theta over the compression zone [lo, hi] and r(phi) at
-// z = 0 about the axisymmetric radius r0, a curve per 3D level.
-bool draw_folds(const std::vector<int>& levels, double ratio, double ca, double lo, double hi,
+// Which axisymmetric model the 3D runs tend to, as a table on stdout.
+void print_membranes_table(const std::vector<FoldsRow>& rows, const FoldsReference (&ax)[2]) {
+  std::printf(
+      "\ngaps to the axisymmetric level-4 runs (plain / tension-field); zone: RMS over the plain "
+      "compression zone\n%-24s %8s %8s %8s %8s %17s %17s %17s\n",
+      "run", "L", "v", "dP", "tau1_max", "zone gap", "profile distance", "rear pole");
+  const char* names[] = {"axisym plain", "axisym tension-field"};
+  for (int k = 0; k < 2; ++k)
+    std::printf("%-24s %8.4f %8.5f %8.3f %8.4f\n", names[k], ax[k].length, ax[k].velocity,
+                ax[k].pressure_drop, ax[k].tau1_max);
+  for (const FoldsRow& f : rows) {
+    char name[48];
+    std::snprintf(name, sizeof name, "3D %s level %d", f.tension_field ? "tension-field" : "plain",
+                  f.level);
+    std::printf("%-24s %8.4f %8.5f %8.3f %8.4f %8.4f %8.4f %8.4f %8.4f %8.4f %8.4f\n", name,
+                f.length, f.velocity, f.pressure_drop, f.tau1_max, f.zone_gap[0], f.zone_gap[1],
+                f.distance[0], f.distance[1], f.rear[0], f.rear[1]);
+  }
+  std::fflush(stdout);
+}
+
+// folds.{png,pdf}: tau2 along theta over the compression zone [lo, hi], r(phi) at z = 0
+// about the axisymmetric radius r0, the yz profiles and tau1, a curve per 3D run (plain
+// solid, tension-field dashed).
+bool draw_folds(const std::vector<FoldsRow>& rows, double ratio, double ca, double lo, double hi,
                 double r0, const fs::path& out) {
   const char* colours[] = {"#c0392b", "#27ae60", "#8e44ad"};
-  std::ostringstream tensions, sections;
-  for (std::size_t k = 0; k < levels.size(); ++k) {
-    tensions << ", 'threed_l" << levels[k]
-             << "/profile.csv' skip 1 using 1:5 with lines lw 1.5 lc rgb '" << colours[k % 3]
-             << "' title '3D, level " << levels[k] << "'";
-    sections << ", 'threed_l" << levels[k]
+  std::ostringstream tensions, sections, profiles, tau1;
+  for (const FoldsRow& f : rows) {
+    const std::string dir = folds_folder(f.tension_field, f.level);
+    const std::string style = std::string(" lw 1.5 dt ") + (f.tension_field ? "2" : "1") +
+                              " lc rgb '" + colours[(f.level - 1) % 3] + "' title '3D " +
+                              (f.tension_field ? "tension-field" : "plain") + ", level " +
+                              std::to_string(f.level) + "'";
+    tensions << ", '" << dir << "/profile.csv' skip 1 using 1:5 with lines" << style;
+    sections << ", '" << dir
              << "/cross_section.csv' skip 1 using (atan2($2, $1) / pi):(sqrt($1**2 + $2**2)) "
-                "with lines lw 1.5 lc rgb '"
-             << colours[k % 3] << "' title '3D, level " << levels[k] << "'";
+                "with lines"
+             << style;
+    profiles << ", '" << dir << "/profile.csv' skip 1 using 3:2 with lines" << style;
+    tau1 << ", '" << dir << "/profile.csv' skip 1 using 1:4 with lines" << style;
   }
   return render_figures(out, "folds.gp",
                         "# written by capsule study folds; redraw with `gnuplot folds.gp`",
@@ -572,8 +677,10 @@ bool draw_folds(const std::vector<int>& levels, double ratio, double ca, double 
                            {"ZONE_HI", gnuplot_number(hi)},
                            {"RADIUS", gnuplot_number(std::isfinite(r0) ? r0 : 0.0)},
                            {"TENSIONS", tensions.str()},
-                           {"SECTIONS", sections.str()}}}},
-                        kPairCanvas);
+                           {"SECTIONS", sections.str()},
+                           {"PROFILES", profiles.str()},
+                           {"TAU1", tau1.str()}}}},
+                        kGridCanvas);
 }
 
 int folds_study(bool quick, const fs::path& out) {
@@ -589,11 +696,19 @@ int folds_study(bool quick, const fs::path& out) {
   const double lo = zones[0][0].get<double>(), hi = zones[0][1].get<double>();
   // The axisymmetric radius at z = 0, the circle the 3D cross-sections oscillate about.
   const double r0 = radius_at_z0_csv(out / "axisym_l3" / "profile.csv");
-  // One level at a time: each 3D run takes both cores.
+  // The converged axisymmetric shapes with either membrane (level 4, seconds each).
+  common::Scene plain = reference_scene("axisym", 4, ratio, ca), relaxed = plain;
+  relaxed.membrane = common::MembraneKind::TensionField;
+  const FoldsReference refs[2] = {folds_reference(out / "axisym_l4", plain),
+                                  folds_reference(out / "axisym_tf_l4", relaxed)};
+  // One run at a time: each 3D run takes both cores.
   std::vector<FoldsRow> rows;
-  for (int level : levels) rows.push_back(folds_row(level, ratio, ca, lo, hi, out));
+  for (int level : levels)
+    for (bool tension_field : {false, true})
+      rows.push_back(folds_row(tension_field, level, ratio, ca, lo, hi, refs, out));
   write_folds_csv(rows, out);
-  const bool plotted = draw_folds(levels, ratio, ca, lo, hi, r0, out);
+  print_membranes_table(rows, refs);
+  const bool plotted = draw_folds(rows, ratio, ca, lo, hi, r0, out);
   std::printf("wrote %s%s\n", (out / "folds.csv").string().c_str(),
               plotted ? " and folds.{png,pdf}" : " (gnuplot failed)");
   return 0;

@@ -77,11 +77,6 @@ common::Scene scene_of(const Case& c, const Mesh& m) {
   return s;
 }
 
-common::Profile read_profile(const fs::path& csv) {
-  const auto cols = read_csv_columns(csv, 5);
-  return {cols[0], cols[1], cols[2], cols[3], cols[4]};
-}
-
 // The run of (c, m), from its folder or run first (one at a time: a 3D run takes both cores).
 ConvergenceRun convergence_run(const Case& c, const Mesh& m, const fs::path& out) {
   ConvergenceRun r;
@@ -110,7 +105,7 @@ ConvergenceRun convergence_run(const Case& c, const Mesh& m, const fs::path& out
   r.tau1_max = num(mt, "tau1_max");
   if (mt.contains("compression_z"))
     for (const auto& z : mt["compression_z"]) r.compression_z.push_back({z[0], z[1]});
-  r.profile = read_profile(dir / "profile.csv");
+  r.profile = read_profile_csv(dir / "profile.csv");
   return r;
 }
 

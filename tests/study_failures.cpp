@@ -69,14 +69,29 @@ TEST(FailureStudy, ThinFilmLimit) {
 
 TEST(FailureStudy, FoldWavelengthFollowsTheMesh) {
   const Table t = run_study("folds", "", "capsule-study-folds");
-  ASSERT_EQ(t.at("mesh_level").size(), 2u);
-  const double l2 = t.at("wavelength")[0], l3 = t.at("wavelength")[1];
+  ASSERT_EQ(t.at("mesh_level").size(), 4u);  // levels 2, 3, each plain then tension-field
+  auto row = [&](bool tension_field, int level) {
+    for (std::size_t i = 0; i < 4; ++i)
+      if (t.at("tension_field")[i] == tension_field && t.at("mesh_level")[i] == level) return i;
+    ADD_FAILURE() << "no row " << tension_field << " " << level;
+    return std::size_t{0};
+  };
+  const double l2 = t.at("wavelength")[row(false, 2)], l3 = t.at("wavelength")[row(false, 3)];
   EXPECT_GT(l2 / l3, 1.4);
   EXPECT_LT(l2 / l3, 2.8);
   // "About twice the grid spacing": dh_C is the element edge (0.15 a at level 3, the
   // paper's O(0.1 a)); measured 2.3 and 2.4.
-  for (std::size_t i = 0; i < 2; ++i) {
-    EXPECT_GT(t.at("wavelength_over_dh")[i], 1.5);
-    EXPECT_LT(t.at("wavelength_over_dh")[i], 3.5);
+  for (int level : {2, 3}) {
+    const std::size_t p = row(false, level), f = row(true, level);
+    EXPECT_GT(t.at("wavelength_over_dh")[p], 1.5);
+    EXPECT_LT(t.at("wavelength_over_dh")[p], 3.5);
+    // Issue 11: the plain membrane folds at z = 0 (0.034, 0.023 R), the tension-field one
+    // does not, and carries no compression.
+    EXPECT_GT(t.at("cross_rms")[p], 0.01) << level;
+    EXPECT_LE(t.at("cross_rms")[f], 0.005) << level;
+    EXPECT_GE(t.at("tau2_min")[f], -0.01) << level;
   }
+  // The tension-field 3D model converges to the tension-field axisymmetric one.
+  EXPECT_LT(t.at("distance_tf")[row(true, 3)], t.at("distance_tf")[row(true, 2)]);
+  EXPECT_LE(t.at("distance_tf")[row(true, 3)], 0.01);
 }

@@ -3,8 +3,25 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <utility>
 
 namespace capsule::threed {
+
+namespace {
+
+// The sub-triangle of the reference triangle split at its edge midpoints (P2 nodes 0..5:
+// vertices (0,0), (1,0), (0,1), then midpoints 3 of 0-1, 4 of 1-2, 5 of 0-2) that holds
+// (xi, eta), and the point's barycentric weights in it.
+std::pair<std::array<int, 3>, std::array<double, 3>> sub_triangle_weights(double xi, double eta) {
+  if (xi >= 0.5)
+    return {{3, 1, 4}, {1.0 - 2.0 * (xi - 0.5) - 2.0 * eta, 2.0 * (xi - 0.5), 2.0 * eta}};
+  if (eta >= 0.5)
+    return {{5, 4, 2}, {1.0 - 2.0 * xi - 2.0 * (eta - 0.5), 2.0 * xi, 2.0 * (eta - 0.5)}};
+  if (xi + eta <= 0.5) return {{0, 3, 5}, {1.0 - 2.0 * xi - 2.0 * eta, 2.0 * xi, 2.0 * eta}};
+  return {{3, 4, 5}, {1.0 - 2.0 * eta, 2.0 * (xi + eta) - 1.0, 1.0 - 2.0 * xi}};
+}
+
+}  // namespace
 
 std::vector<CutPoint> plane_cut(const SurfaceMesh& m, const Points& x,
                                 const std::vector<Eigen::Matrix3d>& node_tau,
@@ -15,12 +32,15 @@ std::vector<CutPoint> plane_cut(const SurfaceMesh& m, const Points& x,
     const P2Basis b = p2_basis(xi, eta);
     CutPoint p{p2_sum(b.n, [&](int i) -> Eigen::Vector3d { return x.row(t[i]).transpose(); }),
                Eigen::Matrix3d::Zero()};
-    if (!node_tau.empty())
-      p.tau = p2_sum(b.n, [&](int i) -> const Eigen::Matrix3d& { return node_tau[t[i]]; });
-    // A fraction in [0, 1]: linear from the three vertices, where P2 weights could leave it.
-    if (!node_wrinkled.empty())
-      p.wrinkled = (1 - xi - eta) * node_wrinkled[t[0]] + xi * node_wrinkled[t[1]] +
-                   eta * node_wrinkled[t[2]];
+    // Nodal fields linearly on the four sub-triangles of the six nodes: a convex combination
+    // (P2 weights are negative in places), so a tension tensor with no negative eigenvalue
+    // at the nodes (the tension-field membrane) has none between them, and a fraction stays
+    // in [0, 1].
+    const auto [nodes, w] = sub_triangle_weights(xi, eta);
+    for (int k = 0; k < 3; ++k) {
+      if (!node_tau.empty()) p.tau += w[k] * node_tau[t[nodes[k]]];
+      if (!node_wrinkled.empty()) p.wrinkled += w[k] * node_wrinkled[t[nodes[k]]];
+    }
     return p;
   };
   for (const auto& t : m.tri) {

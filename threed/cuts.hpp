@@ -13,7 +13,7 @@ namespace capsule::threed {
 struct CutPoint {
   Eigen::Vector3d x;
   Eigen::Matrix3d tau;  // Cauchy tension tensor interpolated from the nodes
-  double wrinkled = 0;  // node_wrinkled interpolated (linearly, from the vertices)
+  double wrinkled = 0;  // node_wrinkled interpolated
 };
 
 /// Points where the surface meets the plane n . x = offset, from each element split into

@@ -2,9 +2,10 @@
 # axisymmetric meridian as a line and the 3D cut through the P2 elements as points,
 # each mirrored about the axis. capsule fills in TITLE (a / R and Ca), UNIT (the length
 # unit), PORE (1: draw the tube wall), SHADING (grey rectangles over the compression zones,
-# tau_2 < 0, of the first run) and PROFILES (one plot clause per run), each between at signs.
+# tau_2 < 0, of the first run, or its wrinkled zones with the tension-field membrane), ZONES
+# (what the grey is) and PROFILES (one plot clause per run), each between at signs.
 set datafile separator ','
-set title '@TITLE@: profiles in the yz-plane'.(@PORE@ ? ' (grey: compression, tau_2 < 0, axisymmetric)' : '')
+set title '@TITLE@: profiles in the yz-plane'.(@PORE@ ? ' (grey: @ZONES@)' : '')
 set xlabel 'z / @UNIT@'
 set ylabel 'y / @UNIT@'
 set size ratio -1
