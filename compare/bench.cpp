@@ -3,11 +3,13 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <string>
 #include <vector>
 
 #include "axisym/model.hpp"
 #include "axisym/ring_kernel.hpp"
 #include "axisym/run.hpp"
+#include "common/scene.hpp"
 #include "compare/commands.hpp"
 #include "threed/model.hpp"
 #include "threed/run.hpp"
@@ -164,25 +166,29 @@ int bench_command(bool quick, const std::string& part) {
   std::printf("  %-44s %12.3e\n", "Boost.Math Carlson R_F, R_D",
               kernel_rate(axisym::ring_stokeslet_boost, nk));
 
-  std::printf("\nreference case a/R = 1.1, Ca = 0.05 (pore scene), one core\n");
-  std::printf("  %5s %8s %8s %12s %10s %10s %10s %8s\n", "level", "elements", "wall_el", "rhs_ms",
-              "steps", "rhs", "run_s", "steps/s");
+  std::printf("\nreference case a/R = 1.1, Ca = 0.05 (pore scene), one core, to steady\n");
+  std::printf("  %-13s %5s %8s %8s %12s %10s %10s %10s %8s\n", "membrane", "level", "elements",
+              "wall_el", "rhs_ms", "steps", "rhs", "run_s", "steps/s");
   const int max_level = quick ? 3 : 4;
-  for (int level = 1; level <= max_level; ++level) {
-    common::Scene s;
-    s.mesh = level;
-    s.quiet = true;
-    axisym::Model m(axisym::model_options(s));
-    std::vector<double> y = m.initial_state(), ydot(y.size());
-    const int reps = level <= 2 ? 20 : 5;
-    const auto t0 = clock_type::now();
-    for (int i = 0; i < reps; ++i) m.rhs(y.data(), ydot.data());
-    const double rhs_ms = 1e3 * seconds_since(t0) / reps;
-    const common::RunResult r = axisym::run(s);
-    std::printf("  %5d %8d %8d %12.3f %10ld %10ld %10.2f %8.0f\n", level, m.meridian().elements(),
-                m.boundary().size(), rhs_ms, r.steps, r.rhs_evaluations, r.wall_seconds,
-                static_cast<double>(r.steps) / r.wall_seconds);
-  }
+  for (const common::MembraneKind membrane :
+       {common::MembraneKind::Plain, common::MembraneKind::TensionField})
+    for (int level = 1; level <= max_level; ++level) {
+      common::Scene s;
+      s.mesh = level;
+      s.membrane = membrane;
+      s.quiet = true;
+      axisym::Model m(axisym::model_options(s));
+      std::vector<double> y = m.initial_state(), ydot(y.size());
+      const int reps = level <= 2 ? 20 : 5;
+      const auto t0 = clock_type::now();
+      for (int i = 0; i < reps; ++i) m.rhs(y.data(), ydot.data());
+      const double rhs_ms = 1e3 * seconds_since(t0) / reps;
+      const common::RunResult r = axisym::run(s);
+      std::printf("  %-13s %5d %8d %8d %12.3f %10ld %10ld %10.2f %8.0f\n",
+                  std::string(common::name(membrane)).c_str(), level, m.meridian().elements(),
+                  m.boundary().size(), rhs_ms, r.steps, r.rhs_evaluations, r.wall_seconds,
+                  static_cast<double>(r.steps) / r.wall_seconds);
+    }
   bench_stokeslet(quick);
   bench_threed(quick);
   return 0;

@@ -80,13 +80,8 @@ TEST(MembraneFE, InflatedSphereLoadIsUniformAndNormal) {
   EXPECT_GT(study.fitted_order(), 1.8) << study.table("h", "load error");
 }
 
-TEST(MembraneFE, ForcesAreTheEnergyGradient) {
-  const SurfaceMesh m = icosphere(1, 1.0);
-  const MembraneFE fe(m, common::MembraneLaw{common::LawKind::Skalak, 3.0});
-  Points x = m.x;
-  for (int i = 0; i < m.nodes(); ++i)  // a smooth non-affine deformation
-    x.row(i) = Eigen::RowVector3d(m.x(i, 0) * (1.2 + 0.1 * m.x(i, 2)), 0.9 * m.x(i, 1),
-                                  m.x(i, 2) + 0.15 * m.x(i, 0) * m.x(i, 1));
+// FE nodal forces against central differences of the FE energy at a few nodes of level 1.
+void expect_forces_are_energy_gradient(const MembraneFE& fe, const Points& x) {
   const Points f = fe.forces(x);
   const double eps = 1e-6;
   for (int i : {0, 7, 40, 161})
@@ -96,6 +91,16 @@ TEST(MembraneFE, ForcesAreTheEnergyGradient) {
       const double fd = (fe.energy(xp) - fe.energy(xm)) / (2 * eps);
       EXPECT_NEAR(f(i, c), fd, 1e-6 * (1 + std::abs(fd))) << i << " " << c;
     }
+}
+
+TEST(MembraneFE, ForcesAreTheEnergyGradient) {
+  const SurfaceMesh m = icosphere(1, 1.0);
+  const MembraneFE fe(m, common::MembraneLaw{common::LawKind::Skalak, 3.0});
+  Points x = m.x;
+  for (int i = 0; i < m.nodes(); ++i)  // a smooth non-affine deformation
+    x.row(i) = Eigen::RowVector3d(m.x(i, 0) * (1.2 + 0.1 * m.x(i, 2)), 0.9 * m.x(i, 1),
+                                  m.x(i, 2) + 0.15 * m.x(i, 0) * m.x(i, 1));
+  expect_forces_are_energy_gradient(fe, x);
 }
 
 TEST(MembraneFE, TensionFieldForcesAreTheEnergyGradientAndCarryNoCompression) {
@@ -108,15 +113,8 @@ TEST(MembraneFE, TensionFieldForcesAreTheEnergyGradientAndCarryNoCompression) {
     for (int i = 0; i < m.nodes(); ++i)
       x.row(i) = Eigen::RowVector3d(m.x(i, 0) * (1.25 + 0.1 * m.x(i, 2)), 0.8 * m.x(i, 1),
                                     0.97 * m.x(i, 2) + 0.1 * m.x(i, 0) * m.x(i, 1));
-    const Points f = fe.forces(x);
-    const double eps = 1e-6;
-    for (int i : {0, 7, 40, 161})
-      for (int c = 0; c < 3; ++c) {
-        Points xp = x, xm = x;
-        xp(i, c) += eps, xm(i, c) -= eps;
-        const double fd = (fe.energy(xp) - fe.energy(xm)) / (2 * eps);
-        EXPECT_NEAR(f(i, c), fd, 1e-6 * (1 + std::abs(fd))) << law.name() << " " << i << " " << c;
-      }
+    SCOPED_TRACE(law.name());
+    expect_forces_are_energy_gradient(fe, x);
     // Node tensions: the tangent tension tensor has no negative eigenvalue, and the plain
     // law does compress this shape.
     const common::MembraneLaw plain_law{kind, 2.0};

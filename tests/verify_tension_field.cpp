@@ -84,7 +84,7 @@ TEST(TensionField, ThreeDHasNoFoldsAndMeetsTheAxisymmetricShape) {
   EXPECT_GE(td.metrics.tau2_min, -0.01);  // P2 interpolation of PSD nodal tensions
   EXPECT_FALSE(td.metrics.wrinkled_theta.empty());
   // Measured at level 2: profile distance 0.026 R (the rear, as the level-2 wall, 0.2 ell,
-  // is coarser than the film), L -0.8 %, tau1_max +0.5 %, v -1.3 %.
+  // is coarser than the film), L -0.5 %, tau1_max +0.5 %, v -1.3 %.
   EXPECT_LT(common::profile_distance(td.profile, ax.profile), 0.035);
   EXPECT_NEAR(td.metrics.length / ax.metrics.length, 1.0, 0.015);
   EXPECT_NEAR(td.metrics.tau1_max / ax.metrics.tau1_max, 1.0, 0.02);
