@@ -53,6 +53,10 @@ common::Scene case_scene(const common::Scene& base, const ChartCase& c) {
   s.t_end = base.t_end;
   s.mesh = c.model == "3d" ? base.mesh : 3;
   s.threads = 1;
+  // 3D tension-field cases are solved for (`--steady`): time stepping drifts along the
+  // membrane's nearly neutral wrinkle modes (README, "Tension-field membrane").
+  s.steady_solve =
+      s.model == common::ModelKind::ThreeD && s.membrane == common::MembraneKind::TensionField;
   return s;
 }
 
@@ -68,8 +72,8 @@ std::string case_command(const std::string& program, const common::Scene& base,
       << exact_number(s.size_ratio) << " --ca " << exact_number(s.ca) << " --law "
       << common::name(s.law) << " --skalak-c " << exact_number(s.skalak_c) << " --membrane "
       << common::name(s.membrane) << " --t-end " << exact_number(s.t_end) << " --mesh " << s.mesh
-      << " --threads " << s.threads << " --out '" << (c.dir / "partial").string() << "' > '"
-      << (c.dir / "run.log").string() << "' 2>&1";
+      << " --threads " << s.threads << (s.steady_solve ? " --steady" : "") << " --out '"
+      << (c.dir / "partial").string() << "' > '" << (c.dir / "run.log").string() << "' 2>&1";
   return cmd.str();
 }
 

@@ -13,6 +13,7 @@
 #include "common/io.hpp"
 #include "compare/commands.hpp"
 #include "compare/figures.hpp"
+#include "compare/first_guess.hpp"
 #include "threed/run.hpp"
 
 namespace capsule::compare {
@@ -140,10 +141,18 @@ int compare_command(const common::Scene& base, const fs::path& out) {
   ca.folder = out / "axisym";
   const common::RunResult ax = axisym::run(sa, ca);
   done(ax);
-  say("3D model, level " + std::to_string(s3.mesh) + ", " + std::to_string(s3.threads) +
-      " threads (minutes at level 2) ...");
   threed::RunControl c3;
   c3.folder = out / "threed";
+  // The tension-field membrane's nearly neutral wrinkle modes make time stepping drift at
+  // a residual of 1e-4 to 4e-3 (README): its 3D shape is solved for directly, from the
+  // axisymmetric one, and verified.
+  if (base.membrane == common::MembraneKind::TensionField) {
+    s3.steady_solve = true;
+    const FirstGuess g = axisym_first_guess(s3);
+    c3.first_guess = g.state, c3.first_guess_name = g.state.empty() ? "" : g.name;
+  }
+  say("3D model, level " + std::to_string(s3.mesh) + ", " + std::to_string(s3.threads) +
+      " threads" + (s3.steady_solve ? ", steady solve" : "") + " (minutes at level 2) ...");
   if (!base.quiet) {
     s3.quiet = false;
     c3.progress = [](const std::string& line) { std::fprintf(stderr, "  %s\n", line.c_str()); };
