@@ -1,6 +1,7 @@
 # folds: the 3D hoop tension in the compression zone (grey, from the axisymmetric run)
 # against theta / pi (top left), the 3D cross-sections r(phi) at z = 0 about the
-# axisymmetric radius (top right), the yz profiles (bottom left) and tau1 (bottom right);
+# axisymmetric radius (top right), the yz profiles (bottom left, colours as in the other
+# panels) and tau1 (bottom right);
 # plain membranes solid, tension-field ones dashed. capsule fills in SIZE_RATIO, CA,
 # ZONE_LO, ZONE_HI (the compression zone in theta / pi), RADIUS (the axisymmetric radius at
 # z = 0), TENSIONS, SECTIONS, PROFILES and TAU1 (the plot clauses of the 3D runs), each
@@ -27,10 +28,11 @@ set ylabel 'y / R'
 set autoscale x
 set yrange [0:1]
 set size ratio -1
-set key bottom center
+unset key
 plot 'axisym_l4/profile.csv' skip 1 using 3:2 with lines lw 3 lc rgb '#1f4e9c' title 'axisymmetric plain', \
      'axisym_tf_l4/profile.csv' skip 1 using 3:2 with lines lw 3 dt 2 lc rgb '#5d8fd6' title 'axisymmetric tension-field'@PROFILES@
 set size noratio
+set key
 set xlabel '{/Symbol q} / {/Symbol p}'
 set ylabel '{/Symbol t}_1 / G_s'
 set xrange [0:1]
