@@ -3,6 +3,8 @@
 
 #include <cmath>
 #include <numbers>
+#include <utility>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -134,14 +136,20 @@ TEST(Profile, CompressionZoneFromZeroCrossings) {
   EXPECT_NEAR(m.tau2_min, std::cos(2 * pi * 18.0 / 37), 1e-15);
 }
 
-TEST(Profile, CompressionZoneEdgesMapToZOnTheSameSegment) {
-  // Piecewise linear data: the edges are exact.
+// Five points of a piecewise linear profile with the hoop tension tau2: zone edges are exact.
+Profile five_points(std::vector<double> tau2) {
   Profile p;
   p.theta_over_pi = {0.0, 0.2, 0.4, 0.6, 1.0};
   p.y = {0.0, 0.5, 0.9, 0.7, 0.0};
   p.z = {1.0, 0.8, 0.1, -0.4, -0.9};
   p.tau1 = {1, 1, 1, 1, 1};
-  p.tau2 = {1.0, 0.5, -1.5, -0.5, 1.5};  // zeros at 0.2 + 0.2 / 4 and 0.6 + 0.4 / 4
+  p.tau2 = std::move(tau2);
+  return p;
+}
+
+TEST(Profile, CompressionZoneEdgesMapToZOnTheSameSegment) {
+  const Profile p =
+      five_points({1.0, 0.5, -1.5, -0.5, 1.5});  // zeros at 0.2 + 0.2 / 4 and 0.6 + 0.4 / 4
   const ProfileMetrics m = profile_metrics(p);
   ASSERT_EQ(m.compression_theta.size(), 1u);
   EXPECT_NEAR(m.compression_theta[0].lo, 0.25, 1e-15);
@@ -164,12 +172,7 @@ TEST(Profile, CompressionAtBothEnds) {
 
 TEST(Profile, WrinkledZonesWhereMostEvaluationsAreWrinkled) {
   // Fractions crossing 1/2 between nodes: edges at the linear crossing, as for tau2.
-  Profile p;
-  p.theta_over_pi = {0.0, 0.2, 0.4, 0.6, 1.0};
-  p.y = {0.0, 0.5, 0.9, 0.7, 0.0};
-  p.z = {1.0, 0.8, 0.1, -0.4, -0.9};
-  p.tau1 = {1, 1, 1, 1, 1};
-  p.tau2 = {1, 1, 0, 0, 1};
+  Profile p = five_points({1, 1, 0, 0, 1});
   p.wrinkled = {0.0, 0.0, 1.0, 1.0, 0.25};  // 1/2 at 0.2 + 0.2 / 2 and 0.6 + 0.4 * 2 / 3
   const ProfileMetrics m = profile_metrics(p);
   ASSERT_EQ(m.wrinkled_theta.size(), 1u);
