@@ -158,7 +158,10 @@ std::string scene_to_json(const Scene& s) {
 
 std::optional<Scene> scene_from_json(const std::string& text) {
   try {
-    return nlohmann::json::parse(text).get<Scene>();
+    nlohmann::json j = nlohmann::json::parse(text);
+    // Checkpoints written before the membrane choice existed were all of the plain one.
+    if (j.is_object() && !j.contains("membrane")) j["membrane"] = name(MembraneKind::Plain);
+    return j.get<Scene>();
   } catch (const nlohmann::json::exception&) {
     return std::nullopt;
   }

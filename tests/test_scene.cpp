@@ -7,6 +7,7 @@
 #include <string>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "common/scene.hpp"
 
@@ -89,6 +90,15 @@ TEST(Scene, JsonRoundTripAndUnknownNames) {
   std::string bad = text;
   bad.replace(bad.find("\"3d\""), 4, "\"2d\"");
   EXPECT_FALSE(scene_from_json(bad));
+  // A checkpoint from before the membrane choice: the plain membrane; no other field is
+  // optional.
+  nlohmann::json old = nlohmann::json::parse(text);
+  old.erase("membrane");
+  const auto plain = scene_from_json(old.dump());
+  ASSERT_TRUE(plain);
+  EXPECT_EQ(plain->membrane, MembraneKind::Plain);
+  old.erase("ca");
+  EXPECT_FALSE(scene_from_json(old.dump()));
 }
 
 TEST(Scene, SizeRatio) {
