@@ -42,6 +42,21 @@ fs::path probe_dir(const fs::path& out, double ca) {
   return out / "probes" / name;
 }
 
+// The scene of the probe at ca. 3D probes run one thread each (two at once). The 3D
+// tension-field membrane creeps along its nearly neutral wrinkle modes, so a time-stepped
+// probe is steady only by chance (README): its probes solve for the steady state instead
+// (from the axisymmetric shape in the circular pore), which counts only when stable and
+// verified; where none exists the solve fails and bounds Ca_max from above.
+common::Scene probe_scene(const common::Scene& base, bool threed, double ca) {
+  common::Scene s = base;
+  s.ca = ca;
+  if (threed) {
+    s.threads = 1;
+    s.steady_solve = s.membrane == common::MembraneKind::TensionField;
+  }
+  return s;
+}
+
 // A probe folder belongs to this search only if it ran the same case: every parameter
 // that changes a result (t_end, skalak_c, steady_tol, wall_mesh, dt, ... ) but Ca, read
 // from its case.toml, since summary.json holds only some of them. A folder without one
@@ -50,8 +65,7 @@ bool same_case(const fs::path& dir, const nlohmann::json& s, const common::Scene
                bool threed) {
   std::optional<common::Scene> found = folder_scene(dir);
   if (!found || s.value("model", "") != (threed ? "3d" : "axisym")) return false;
-  common::Scene wanted = base;
-  wanted.ca = found->ca;
+  const common::Scene wanted = probe_scene(base, threed, found->ca);
   return scene_difference(*found, wanted).empty() && s.value("ca", kNaN) == found->ca;
 }
 Probe to_probe(const nlohmann::json& s, bool cached) {
@@ -85,14 +99,12 @@ std::vector<Probe> cached_probes(const fs::path& out, const common::Scene& base,
 // continuous elongation, a run that diverged (volume lost while stretching) or one still
 // changing at t_end bound it from above.
 Probe run_probe(const common::Scene& base, bool threed, double ca, const fs::path& out) {
-  common::Scene s = base;
-  s.ca = ca;
+  common::Scene s = probe_scene(base, threed, ca);
   s.quiet = true;
   common::RunResult r;
   if (!threed) {
     r = axisym::run(s);
   } else {
-    s.threads = 1;  // two probes run at once, one per core
     // A 3D capsule longer than 6 ell (1.7 x the steady length at Ca_max, 3.6 ell at
     // a/R = 1.1) or with 1.8 x its initial area (steady shapes of any probe so far: at
     // most 1.49 x) counts as elongating: following it further costs minutes per probe,
@@ -101,6 +113,12 @@ Probe run_probe(const common::Scene& base, bool threed, double ca, const fs::pat
     threed::RunControl c;
     c.criteria.max_length = 6.0;
     c.criteria.max_area = 1.8;
+    if (s.steady_solve) {
+      if (s.pore == common::PoreKind::Circle) {
+        const FirstGuess g = axisym_first_guess(s);
+        c.first_guess = g.state, c.first_guess_name = g.state.empty() ? "" : g.name;
+      }
+    }
     r = threed::run(s, c);
   }
   // case.toml first (same_case reads it), and no summary.json of another case left beside
