@@ -53,7 +53,7 @@ common::Scene case_scene(const common::Scene& base, const ChartCase& c) {
   s.t_end = base.t_end;
   s.mesh = c.model == "3d" ? base.mesh : 3;
   s.threads = 1;
-  // 3D tension-field cases are solved for (`--steady`): time stepping drifts along the
+  // 3D tension-field cases are solved for (`--steady`): time stepping creeps along the
   // membrane's nearly neutral wrinkle modes (README, "Tension-field membrane").
   s.steady_solve =
       s.model == common::ModelKind::ThreeD && s.membrane == common::MembraneKind::TensionField;

@@ -143,8 +143,8 @@ int compare_command(const common::Scene& base, const fs::path& out) {
   done(ax);
   threed::RunControl c3;
   c3.folder = out / "threed";
-  // The tension-field membrane's nearly neutral wrinkle modes make time stepping drift at
-  // a residual of 1e-4 to 4e-3 (README): its 3D shape is solved for directly, from the
+  // The tension-field membrane creeps along its nearly neutral wrinkle modes, at a shape
+  // residual of 1e-4 to 4e-3 (README): its 3D shape is solved for directly, from the
   // axisymmetric one, and verified.
   if (base.membrane == common::MembraneKind::TensionField) {
     s3.steady_solve = true;
