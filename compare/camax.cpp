@@ -52,7 +52,7 @@ common::Scene probe_scene(const common::Scene& base, bool threed, double ca) {
   s.ca = ca;
   if (threed) {
     s.threads = 1;
-    s.steady_solve = s.membrane == common::MembraneKind::TensionField;
+    s.steady_solve = s.steady_solve || s.membrane == common::MembraneKind::TensionField;
   }
   return s;
 }
