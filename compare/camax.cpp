@@ -113,12 +113,7 @@ Probe run_probe(const common::Scene& base, bool threed, double ca, const fs::pat
     threed::RunControl c;
     c.criteria.max_length = 6.0;
     c.criteria.max_area = 1.8;
-    if (s.steady_solve) {
-      if (s.pore == common::PoreKind::Circle) {
-        const FirstGuess g = axisym_first_guess(s);
-        c.first_guess = g.state, c.first_guess_name = g.state.empty() ? "" : g.name;
-      }
-    }
+    if (s.steady_solve) use_axisym_first_guess(s, c);
     r = threed::run(s, c);
   }
   // case.toml first (same_case reads it), and no summary.json of another case left beside
@@ -235,10 +230,7 @@ nlohmann::json threed_continuation(const common::Scene& base, double lo, double 
   s.quiet = true;
   if (!base.quiet) std::fprintf(stderr, "camax: 3D steady state at Ca = %.5f ...\n", s.ca);
   threed::RunControl c;
-  if (s.pore == common::PoreKind::Circle) {
-    const FirstGuess g = axisym_first_guess(s);
-    c.first_guess = g.state, c.first_guess_name = g.state.empty() ? "" : g.name;
-  }
+  use_axisym_first_guess(s, c);
   const common::RunResult first = threed::run(s, c);
   nlohmann::json j{{"start",
                     {{"ca", s.ca},

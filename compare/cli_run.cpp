@@ -178,14 +178,12 @@ class RunCommand final : public Subcommand {
     control.kill_after_checkpoints = kill_after_;
     if (s.steady_solve && s.model == common::ModelKind::ThreeD &&
         s.pore == common::PoreKind::Circle) {
-      const FirstGuess g = axisym_first_guess(s);
-      control.first_guess = g.state;
-      control.first_guess_name = g.state.empty() ? "" : g.name;
+      const bool guessed = use_axisym_first_guess(s, control);
       if (!s.quiet)
         std::fprintf(stderr, "%s\n",
-                     g.state.empty() ? "the axisymmetric steady solve failed: 3D starts from the "
-                                       "initial shape"
-                                     : ("first guess: " + g.name).c_str());
+                     !guessed ? "the axisymmetric steady solve failed: 3D starts from the "
+                                "initial shape"
+                              : ("first guess: " + control.first_guess_name).c_str());
     }
     common::RunResult r = s.model == common::ModelKind::ThreeD ? threed::run(s, control, from)
                                                                : axisym::run(s, control, from);

@@ -148,8 +148,7 @@ int compare_command(const common::Scene& base, const fs::path& out) {
   // axisymmetric one, and verified.
   if (base.membrane == common::MembraneKind::TensionField) {
     s3.steady_solve = true;
-    const FirstGuess g = axisym_first_guess(s3);
-    c3.first_guess = g.state, c3.first_guess_name = g.state.empty() ? "" : g.name;
+    use_axisym_first_guess(s3, c3);
   }
   say("3D model, level " + std::to_string(s3.mesh) + ", " + std::to_string(s3.threads) +
       " threads" + (s3.steady_solve ? ", steady solve" : "") + " (minutes at level 2) ...");

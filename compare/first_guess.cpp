@@ -46,4 +46,12 @@ FirstGuess axisym_first_guess(const common::Scene& s) {
   return g;
 }
 
+bool use_axisym_first_guess(const common::Scene& s, common::RunControl& c) {
+  if (s.pore != common::PoreKind::Circle) return false;
+  const FirstGuess g = axisym_first_guess(s);
+  c.first_guess = g.state;
+  c.first_guess_name = g.state.empty() ? "" : g.name;
+  return !g.state.empty();
+}
+
 }  // namespace capsule::compare

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "common/driver.hpp"
 #include "common/scene.hpp"
 
 namespace capsule::compare {
@@ -21,5 +22,9 @@ struct FirstGuess {
 /// shape is its own steady solve at level max(3, s.mesh) (at most 4). Empty state when that
 /// solve does not end steady.
 FirstGuess axisym_first_guess(const common::Scene& s);
+
+/// In the circular pore, the axisymmetric first guess into c (first_guess and its name);
+/// false when there is none (square pore, or the axisymmetric solve did not end steady).
+bool use_axisym_first_guess(const common::Scene& s, common::RunControl& c);
 
 }  // namespace capsule::compare

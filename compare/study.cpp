@@ -25,6 +25,7 @@
 #include "compare/figures.hpp"
 #include "compare/gnuplot.hpp"
 #include "compare/jobs.hpp"
+#include "threed/cuts.hpp"
 #include "threed/run.hpp"
 
 namespace capsule::compare {
@@ -468,11 +469,9 @@ void dominant_mode(const fs::path& cross_section_csv, FoldsRow& f) {
     for (std::size_t i = 0; i < c[0].size(); ++i)
       rp.push_back({std::atan2(c[1][i], c[0][i]), std::hypot(c[0][i], c[1][i])});
     std::sort(rp.begin(), rp.end());
-    double outer = 0.0, sum = 0.0, sum2 = 0.0, n = 0.0;
-    for (const auto& p : rp) outer = std::max(outer, 0.5 * p.second);
-    for (const auto& p : rp)
-      if (p.second >= outer) sum += p.second, sum2 += p.second * p.second, n += 1.0;
-    f.cross_rms = std::sqrt(std::max(0.0, sum2 / n - (sum / n) * (sum / n)));
+    std::vector<std::array<double, 2>> xy;
+    for (std::size_t i = 0; i < c[0].size(); ++i) xy.push_back({c[0][i], c[1][i]});
+    f.cross_rms = threed::outer_loop_rms(xy);
     std::vector<double> r(m);
     for (int k = 0; k < m; ++k) {
       const double phi = -std::numbers::pi + 2.0 * std::numbers::pi * k / m;

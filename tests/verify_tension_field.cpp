@@ -9,6 +9,7 @@
 #include <cmath>
 
 #include "axisym/run.hpp"
+#include "threed/cuts.hpp"
 #include "threed/run.hpp"
 
 using namespace capsule;
@@ -20,17 +21,6 @@ common::Scene reference(common::ModelKind model, int mesh, common::MembraneKind 
   s.model = model, s.mesh = mesh, s.membrane = membrane;
   s.threads = 2, s.quiet = true;
   return s;
-}
-
-// RMS of the radius about its mean over the outer loop of the z = 0 cross-section.
-double cross_section_rms(const common::RunResult& r) {
-  std::vector<double> radii;
-  for (const auto& p : r.cross_section) radii.push_back(std::hypot(p[0], p[1]));
-  const double outer = 0.5 * *std::max_element(radii.begin(), radii.end());
-  double sum = 0, sum2 = 0, n = 0;
-  for (double x : radii)
-    if (x >= outer) sum += x, sum2 += x * x, n += 1;
-  return std::sqrt(std::max(0.0, sum2 / n - (sum / n) * (sum / n)));
 }
 
 const auto kPlain = common::MembraneKind::Plain;
@@ -80,7 +70,7 @@ TEST(TensionField, ThreeDHasNoFoldsAndMeetsTheAxisymmetricShape) {
   EXPECT_LE(td.steady_solve->solve.stability.rightmost, td.steady_solve->stability_threshold);
   const common::RunResult ax = axisym::run(reference(common::ModelKind::Axisym, 4, kTensionField));
   // The plain membrane folds here with RMS 0.034 R at z = 0 (`capsule study folds`).
-  EXPECT_LE(cross_section_rms(td), 0.005);
+  EXPECT_LE(threed::outer_loop_rms(td.cross_section), 0.005);
   EXPECT_GE(td.metrics.tau2_min, -0.01);  // P2 interpolation of PSD nodal tensions
   EXPECT_FALSE(td.metrics.wrinkled_theta.empty());
   // Measured at level 2: profile distance 0.026 R (the rear, as the level-2 wall, 0.2 ell,

@@ -130,4 +130,15 @@ std::vector<std::array<double, 2>> cross_section(const SurfaceMesh& m, const Poi
   return u;
 }
 
+double outer_loop_rms(const std::vector<std::array<double, 2>>& xy) {
+  if (xy.size() < 8) return NAN;
+  std::vector<double> r;
+  for (const auto& p : xy) r.push_back(std::hypot(p[0], p[1]));
+  const double outer = 0.5 * *std::max_element(r.begin(), r.end());
+  double sum = 0.0, sum2 = 0.0, n = 0.0;
+  for (double ri : r)
+    if (ri >= outer) sum += ri, sum2 += ri * ri, n += 1.0;
+  return std::sqrt(std::max(0.0, sum2 / n - (sum / n) * (sum / n)));
+}
+
 }  // namespace capsule::threed

@@ -33,4 +33,9 @@ common::Profile yz_profile(const SurfaceMesh& m, const Points& x,
 /// The z = zc cross-section as (x, y) points ordered by polar angle.
 std::vector<std::array<double, 2>> cross_section(const SurfaceMesh& m, const Points& x, double zc);
 
+/// RMS of the radius about its mean over the outer loop of a cross-section (the points
+/// beyond half the largest radius: an inner loop, where the cut also meets a rear dimple,
+/// is left out); the fold amplitude in a circular pore. NaN for fewer than 8 points.
+double outer_loop_rms(const std::vector<std::array<double, 2>>& xy);
+
 }  // namespace capsule::threed

@@ -232,14 +232,8 @@ std::optional<common::FoldReport> folds(const Model& model, const SurfaceMesh& m
                       (scene == SceneKind::Pore && model.options().wall.shape == PoreShape::Circle);
   if (!circle) return f;
   f.at_z = 0.5 * (widest->lo + widest->hi);
-  std::vector<double> r;
-  for (const auto& p : cross_section(m, x, zc + f.at_z)) r.push_back(std::hypot(p[0], p[1]));
-  if (r.size() < 8) return f;
-  const double outer = 0.5 * *std::max_element(r.begin(), r.end());
-  double sum = 0.0, sum2 = 0.0, n = 0.0;
-  for (double ri : r)
-    if (ri >= outer) sum += ri, sum2 += ri * ri, n += 1.0;
-  f.cross_section_rms = std::sqrt(std::max(0.0, sum2 / n - (sum / n) * (sum / n)));
+  const double rms = outer_loop_rms(cross_section(m, x, zc + f.at_z));
+  if (std::isfinite(rms)) f.cross_section_rms = rms;
   return f;
 }
 
