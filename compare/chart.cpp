@@ -8,13 +8,12 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <fstream>
 #include <functional>
 #include <nlohmann/json.hpp>
-#include <sstream>
 #include <vector>
 
 #include "common/io.hpp"
+#include "compare/case_runs.hpp"
 #include "compare/cli.hpp"
 #include "compare/commands.hpp"
 #include "compare/figures.hpp"
@@ -40,7 +39,7 @@ std::string case_name(double ca) {
 }
 
 // The scene a case runs: every parameter that changes its result, so that a folder made
-// for another chart is recognised (chart_command) and the command line is built from it.
+// for another chart is recognised (chart_command) and the case file is written from it.
 common::Scene case_scene(const common::Scene& base, const ChartCase& c) {
   common::Scene s;  // defaults of `capsule run` for the options the chart does not pass
   s.model = c.model == "3d" ? common::ModelKind::ThreeD : common::ModelKind::Axisym;
@@ -60,54 +59,11 @@ common::Scene case_scene(const common::Scene& base, const ChartCase& c) {
   return s;
 }
 
-// The shell command of one case; its options come from validated numbers only, written
-// exactly so that the case.toml of the run equals case_scene.
-// partial/ of an interrupted case is removed before its re-run (run_case), so the run
-// never meets another run's files there and needs no --overwrite.
-std::string case_command(const std::string& program, const common::Scene& base,
-                         const ChartCase& c) {
-  const common::Scene s = case_scene(base, c);
-  std::ostringstream cmd;
-  cmd << "'" << program << "' run --quiet --model " << c.model << " --pore circle --size-ratio "
-      << exact_number(s.size_ratio) << " --ca " << exact_number(s.ca) << " --law "
-      << common::name(s.law) << " --skalak-c " << exact_number(s.skalak_c) << " --membrane "
-      << common::name(s.membrane) << " --t-end " << exact_number(s.t_end) << " --mesh " << s.mesh
-      << " --threads " << s.threads << (s.steady_solve ? " --steady" : "") << " --out '"
-      << (c.dir / "partial").string() << "' > '" << (c.dir / "run.log").string() << "' 2>&1";
-  return cmd.str();
-}
-
-// Why a finished case folder cannot be reused for this chart: its case.toml (written by
-// `capsule run`) differs in a parameter that changes the result, or is missing; "" if it
-// can. summary.json holds only part of the parameters (no t_end), hence case.toml.
-std::string foreign_case(const common::Scene& base, const ChartCase& c) {
-  const std::optional<common::Scene> found = folder_scene(c.dir);
-  if (!found) return (c.dir / "case.toml").string() + " is missing or not valid";
-  const std::string diff = scene_difference(*found, case_scene(base, c));
-  return diff.empty() ? "" : c.dir.string() + " ran " + diff;
-}
-
-nlohmann::json read_summary(const fs::path& dir) {
-  return read_json(dir / "summary.json");
-}
-
-// One case as a `capsule run` process writing into partial/, renamed into place when
-// complete so that a case counts as finished in one step; true when it finished.
-bool run_case(const std::string& program, const common::Scene& base, const ChartCase& c) {
-  fs::create_directories(c.dir);
-  fs::remove_all(c.dir / "partial");
-  const int status = std::system(case_command(program, base, c).c_str());
-  const bool ok = status == 0 && fs::exists(c.dir / "partial" / "summary.json");
-  if (ok) {
-    for (const auto& e : fs::directory_iterator(c.dir / "partial"))
-      fs::rename(e.path(), c.dir / e.path().filename());
-    fs::remove(c.dir / "partial");
-  }
-  // One fprintf per line: stdio locks the stream, so lines from parallel cases stay whole.
-  if (!base.quiet)
-    std::fprintf(stderr, "chart: Ca = %g, %s: %s\n", c.ca, c.model.c_str(),
-                 ok ? read_summary(c.dir).value("outcome", "?").c_str() : "failed (see run.log)");
-  return ok;
+// The case's folder and scene, as the shared case runner takes it.
+CaseRun case_run(const common::Scene& base, const ChartCase& c) {
+  char label[64];
+  std::snprintf(label, sizeof label, "chart: Ca = %g, %s", c.ca, c.model.c_str());
+  return {case_scene(base, c), c.dir, label};
 }
 
 double metric(const nlohmann::json& s, const char* name) {
@@ -184,7 +140,7 @@ int chart_command(const std::string& program, const common::Scene& base,
       // A folder made for another chart (another a/ell, law, C, mesh or t_end) is refused
       // rather than re-run: chart.csv describes one chart, and re-running would throw away
       // finished cases (minutes each in 3D) over one mistyped option.
-      if (const std::string why = foreign_case(base, c); !why.empty())
+      if (const std::string why = foreign_case(case_run(base, c)); !why.empty())
         return input_error("compare", "--out: " + out.string() +
                                           " is not allowed; allowed: a new folder or one of a "
                                           "chart with the same parameters (" +
@@ -198,7 +154,8 @@ int chart_command(const std::string& program, const common::Scene& base,
                         [](const ChartCase& c) { return c.model == "3d"; });
   std::vector<std::function<bool()>> cases;
   for (const ChartCase& c : todo)
-    cases.push_back([&program, &base, c] { return run_case(program, base, c); });
+    cases.push_back(
+        [&program, &base, c] { return run_case(program, case_run(base, c), base.quiet); });
   const std::vector<bool> ok = run_jobs(cases, jobs);
   const int failures = int(std::count(ok.begin(), ok.end(), false));
 

@@ -169,6 +169,34 @@ std::optional<std::vector<std::string>> strict_list(const std::string& text) {
   return items;
 }
 
+std::string scene_list(const RawScene& raw, const std::string& key, const std::string& flag,
+                       const std::string& text, const std::string& range,
+                       std::vector<double>& values) {
+  values.clear();
+  const auto items = strict_list(text);
+  if (!items)
+    return flag + ": \"" + text + "\" is not allowed; allowed: a list a,b,c of numbers in " + range;
+  for (const std::string& item : *items) {
+    RawScene one = raw;
+    one.values[key] = item;
+    common::Scene s;
+    // The scene check names the single option (--ca); the option given was the list. A
+    // problem in another option is the caller's to report, with the base scene.
+    auto err = to_scene(one, s);
+    if (err && err->parameter == scene_field_by_key(key)->flag) {
+      err->parameter = flag;
+      return err->message();
+    }
+    const auto parsed = common::parse_double(item);
+    const double v = err ? (parsed ? *parsed : NAN) : key == "ca" ? s.ca : s.size_ratio;
+    // Two equal values would run into one case folder at once.
+    if (std::find(values.begin(), values.end(), v) != values.end())
+      return flag + ": " + text + " is not allowed; allowed: a list of distinct numbers";
+    values.push_back(v);
+  }
+  return "";
+}
+
 std::string choose_out(const CLI::App& app, const std::string& given, const fs::path& fallback,
                        fs::path& out) {
   if (app.count("--out") > 0 && given.empty())

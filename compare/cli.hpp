@@ -53,6 +53,12 @@ std::vector<std::string> split_list(const std::string& text);
 /// The items of a comma-separated option value, strictly: nullopt for an empty list or an
 /// empty item ("", "a,", ",a", "a,,b"), which split_list would silently drop or keep.
 std::optional<std::vector<std::string>> strict_list(const std::string& text);
+/// The values of the list option `flag` (text "a,b,c"), each validated as the scene field
+/// `key` ("ca" or "size_ratio") on top of raw, all distinct; empty, or the refusal line
+/// (range: the allowed interval, as "(0, 10]").
+std::string scene_list(const RawScene& raw, const std::string& key, const std::string& flag,
+                       const std::string& text, const std::string& range,
+                       std::vector<double>& values);
 /// The --out check of every command: empty when out may be written, else the message.
 std::string out_problem(const std::filesystem::path& out);
 /// The --out folder of a command: the given one when the option was given (an empty name
@@ -85,5 +91,6 @@ std::unique_ptr<Subcommand> add_compare(CLI::App& parent, const std::string& pro
 std::unique_ptr<Subcommand> add_study(CLI::App& parent);
 std::unique_ptr<Subcommand> add_plot(CLI::App& parent);
 std::unique_ptr<Subcommand> add_bench(CLI::App& parent);
+std::unique_ptr<Subcommand> add_sweep(CLI::App& parent, const std::string& program);
 
 }  // namespace capsule::compare

@@ -79,24 +79,11 @@ class CompareCommand final : public Subcommand {
     common::Scene s;
     if (const auto err = to_scene(raw_, s)) return input_error("compare", err->message());
     std::vector<double> rs;
-    const auto ratio_items = strict_list(ratios_);
-    if (!ratio_items)
-      return input_error("compare", "--size-ratios: \"" + ratios_ +
-                                        "\" is not allowed; allowed: a list a,b,c of numbers in "
-                                        "(0, 1.5]");
-    for (const std::string& item : *ratio_items) {
-      RawScene one = raw_;
-      one.values["size_ratio"] = item;
-      // The scene check names --size-ratio; the option given was --size-ratios.
-      if (auto err = to_scene(one, s)) {
-        err->parameter = "--size-ratios";
-        return input_error("compare", err->message());
-      }
-      if (std::find(rs.begin(), rs.end(), s.size_ratio) != rs.end())
-        return input_error("compare", "--size-ratios: " + ratios_ +
-                                          " is not allowed; allowed: a list of distinct numbers");
-      rs.push_back(s.size_ratio);
-    }
+    if (const std::string e =
+            scene_list(raw_, "size_ratio", "--size-ratios", ratios_, "(0, 1.5]", rs);
+        !e.empty())
+      return input_error("compare", e);
+    s.size_ratio = rs.back();
     std::vector<int> ls;
     const auto level_items = strict_list(levels_);
     for (const std::string& item : level_items ? *level_items : std::vector<std::string>{""}) {
@@ -128,24 +115,14 @@ class CompareCommand final : public Subcommand {
         !e.empty())
       return input_error("compare", e);
     // Each Ca of the list validated as a scene of its own.
-    const std::string list = raw_.values.at("ca");
-    const auto items = strict_list(list);
-    if (!items)
-      return input_error("compare", "--ca: \"" + list +
-                                        "\" is not allowed; allowed: a list a,b,c of numbers in "
-                                        "(0, 10]");
     std::vector<double> cas;
+    if (const std::string e = scene_list(raw_, "ca", "--ca", raw_.values.at("ca"), "(0, 10]", cas);
+        !e.empty())
+      return input_error("compare", e);
+    RawScene last = raw_;  // the base scene: the other options, with the list's last Ca
+    last.values["ca"] = exact_number(cas.back());
     common::Scene s;
-    for (const std::string& item : *items) {
-      RawScene one = raw_;
-      one.values["ca"] = item;
-      if (const auto err = to_scene(one, s)) return input_error("compare", err->message());
-      // Two equal Ca would run into one case folder at once.
-      if (std::find(cas.begin(), cas.end(), s.ca) != cas.end())
-        return input_error(
-            "compare", "--ca: " + list + " is not allowed; allowed: a list of distinct numbers");
-      cas.push_back(s.ca);
-    }
+    if (const auto err = to_scene(last, s)) return input_error("compare", err->message());
     const auto j = common::parse_int(jobs_);
     if (!j || *j < 1 || *j > 64)
       return input_error("compare",

@@ -1,0 +1,79 @@
+#include "compare/case_runs.hpp"
+
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <set>
+
+#include "compare/case_file.hpp"
+#include "compare/cli.hpp"
+#include "compare/commands.hpp"
+#include "compare/figures.hpp"
+
+namespace capsule::compare {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// Single quotes for the shell; a quote inside a path closes, escapes and reopens.
+std::string quoted(const std::string& s) {
+  std::string q = "'";
+  for (char ch : s) q += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
+  return q + "'";
+}
+
+// The folder's run: partial/ of an interrupted attempt is removed first, so the run never
+// meets another run's files there and needs no --overwrite.
+bool run_in(const std::string& program, const fs::path& dir) {
+  fs::remove_all(dir / "partial");
+  const std::string cmd =
+      quoted(program) + " run --quiet --case " + quoted((dir / "input.toml").string()) + " --out " +
+      quoted((dir / "partial").string()) + " > " + quoted((dir / "run.log").string()) + " 2>&1";
+  const int status = std::system(cmd.c_str());
+  const bool ok = status == 0 && fs::exists(dir / "partial" / "summary.json");
+  if (ok) {
+    for (const auto& e : fs::directory_iterator(dir / "partial"))
+      fs::rename(e.path(), dir / e.path().filename());
+    fs::remove(dir / "partial");
+  }
+  return ok;
+}
+
+}  // namespace
+
+bool run_case(const std::string& program, const CaseRun& c, bool quiet) {
+  fs::create_directories(c.dir);
+  common::Scene s = c.scene;
+  s.quiet = true, s.out.clear();
+  std::ofstream(c.dir / "input.toml") << case_toml(s, "a case of a chart or sweep");
+  const bool ok = run_in(program, c.dir);
+  // One fprintf per line: stdio locks the stream, so lines from parallel cases stay whole.
+  if (!quiet)
+    std::fprintf(stderr, "%s: %s\n", c.label.c_str(),
+                 ok ? read_summary(c.dir).value("outcome", "?").c_str() : "failed (see run.log)");
+  return ok;
+}
+
+int run_case_folder(const std::string& program, const fs::path& dir) {
+  RawScene raw;
+  std::set<std::string> keys;
+  if (!fs::is_regular_file(dir / "input.toml") || read_case_file(dir / "input.toml", raw, keys))
+    return input_error("sweep",
+                       "--run-case: " + dir.string() +
+                           " is not allowed; allowed: a case folder with a valid input.toml");
+  return run_in(program, dir) ? 0 : 1;
+}
+
+std::string foreign_case(const CaseRun& c) {
+  const std::optional<common::Scene> found = folder_scene(c.dir);
+  if (!found) return (c.dir / "case.toml").string() + " is missing or not valid";
+  const std::string diff = scene_difference(*found, c.scene);
+  return diff.empty() ? "" : c.dir.string() + " ran " + diff;
+}
+
+nlohmann::json read_summary(const fs::path& dir) {
+  return read_json(dir / "summary.json");
+}
+
+}  // namespace capsule::compare
