@@ -100,6 +100,7 @@ nlohmann::json summary(const RunResult& r) {
   j["mesh"] = {{"capsule_nodes", r.capsule_nodes},
                {"capsule_elements", r.capsule_elements},
                {"wall_nodes", r.wall_nodes}};
+  if (r.wall_element_size > 0) j["mesh"]["wall_element_size"] = r.wall_element_size;
   if (r.folds)
     j["folds"] = {
         {"zone_z", intervals(r.folds->zone_z)},

@@ -113,6 +113,7 @@ struct RunResult {
   Profile profile;
   ProfileMetrics metrics;
   int capsule_nodes = 0, capsule_elements = 0, wall_nodes = 0;
+  double wall_element_size = 0;  // 3D: wall elements over the central 4 ell, in ell (0: none)
   History history;
   std::vector<H5Dataset> shape;  // final shape and tensions, model-specific datasets
   std::string note;              // e.g. how tau2 was smoothed for compression zones

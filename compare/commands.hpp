@@ -56,6 +56,24 @@ int compare_command(const common::Scene& base, const std::filesystem::path& out)
 int chart_command(const std::string& program, const common::Scene& base,
                   const std::vector<double>& cas, int jobs, const std::filesystem::path& out);
 
+/// `capsule sweep` (sweep.cpp): the scene `base` over the grid ratios x cas, each case a run
+/// folder in out/cases; run locally (`jobs` at once) or, with `slurm`, written as a Slurm
+/// job array of the cases not finished (and submitted unless `submit` is false); then the
+/// cases found are collected into out/database.csv, status.csv and README.md.
+struct SweepOptions {
+  common::Scene base;
+  std::vector<double> ratios, cas;
+  int jobs = 2;
+  bool slurm = false, submit = true, collect_only = false;
+  std::string slurm_options;  // extra sbatch options, e.g. "--partition=short"
+};
+int sweep_command(const std::string& program, const SweepOptions& o,
+                  const std::filesystem::path& out);
+/// `sweep --collect`: database.csv, status.csv and README.md from the folders in out.
+int sweep_collect(const std::filesystem::path& out);
+/// One Slurm array task: the case in `dir` from its input.toml.
+int sweep_task(const std::string& program, const std::filesystem::path& dir);
+
 /// Prints the performance table of DESIGN section 11.
 int bench_command(bool quick, const std::string& part = "all");
 

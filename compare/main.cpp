@@ -83,13 +83,13 @@ int main(int argc, char** argv) {
       "\nUnits: lengths in ell (tube radius R or square half-side), velocities in the "
       "mean velocity V, time in ell / V, tensions in G_s."};
   app.require_subcommand(1);
-  // Chart cases run as processes of this program.
+  // Chart and sweep cases run as processes of this program.
   std::error_code ec;
   const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
   const std::string program = ec ? std::string(argv[0]) : self.string();
   const std::unique_ptr<Subcommand> commands[] = {
-      add_run(app),   add_camax(app), add_compare(app, program),
-      add_study(app), add_plot(app),  add_bench(app)};
+      add_run(app),  add_camax(app), add_compare(app, program), add_study(app),
+      add_plot(app), add_bench(app), add_sweep(app, program)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

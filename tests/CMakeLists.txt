@@ -30,3 +30,10 @@ foreach(t test_io verify_run_folder)
     target_link_libraries(${t} PRIVATE HDF5::HDF5)
   endif()
 endforeach()
+
+# The sweep on a real single-node Slurm started by the test (tests/sweep_slurm.sh); label
+# slurm as well, so that a machine without slurm-wlm can leave it out (-LE slurm).
+add_test(NAME SweepSlurm.SameDatabaseAsLocalJobsAndRerunsOnlyMissing
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep_slurm.sh $<TARGET_FILE:capsule>)
+set_tests_properties(SweepSlurm.SameDatabaseAsLocalJobsAndRerunsOnlyMissing PROPERTIES
+  LABELS "verification;slurm" TIMEOUT 900)

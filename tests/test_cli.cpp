@@ -116,3 +116,25 @@ TEST(Cli, CamaxRejectsBadTolerance) {
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("--tol"), std::string::npos);
 }
+
+TEST(Cli, SweepRefusesBadInputAndWritesNothing) {
+  const fs::path out =
+      fs::temp_directory_path() / ("capsule_cli_sweep_" + std::to_string(::getpid()));
+  fs::remove_all(out);
+  const std::string o = " --out " + out.string();
+  for (const std::string& args :
+       {std::string("sweep --size-ratios 0.9 --ca 0.05"), "sweep --size-ratios 0.9,2 --ca 0.05" + o,
+        "sweep --size-ratios 0.9 --ca 0.05,0.05" + o, "sweep --size-ratios 0.9 --ca 0.05,x" + o,
+        "sweep --size-ratios 0.9 --ca 0.05 --jobs 0" + o,
+        "sweep --size-ratios 0.9 --ca 0.05 --slurm --jobs 2" + o,
+        "sweep --size-ratios 0.9 --ca 0.05 --no-submit" + o, "sweep --ca 0.05" + o,
+        "sweep --size-ratios 0.9" + o, "sweep --collect" + o, "sweep --collect --mesh 2" + o,
+        "sweep --model axisym --pore square --size-ratios 0.9 --ca 0.05" + o,
+        "sweep --run-case " + out.string()}) {
+    const Result r = capsule(args);
+    EXPECT_EQ(r.status, 2) << args << ": " << r.err;
+    EXPECT_EQ(lines(r.err), 1) << args << ": " << r.err;
+    EXPECT_NE(r.err.find("allowed"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(out)) << args;
+  }
+}

@@ -300,6 +300,7 @@ common::RunResult run(const common::Scene& s, const RunControl& control,
   res.capsule_nodes = model.mesh().nodes();
   res.capsule_elements = model.mesh().elements();
   res.wall_nodes = model.wall().nodes();
+  if (s.scene == common::SceneKind::Pore) res.wall_element_size = model_options(s).wall.fine;
   const common::Integration how =
       common::integration(integration_defaults(s.mesh), s.t_end, s.dt, control);
   common::DriverResult d = common::drive_scene(dyn, how, c, s, from, res.steady_solve);

@@ -1,0 +1,366 @@
+// capsule sweep: one scene over a grid of (a/ell, Ca), each case a run folder, run locally
+// (--jobs processes at once) or as a Slurm job array (--slurm), and collected into one CSV
+// (database.csv) that charts and `capsule infer` read. The grid can grow: cases found in
+// OUT/cases count whatever call made them, so a rerun or a wider grid runs only what is
+// missing (DESIGN section 9, issue 12).
+//
+// Layout of OUT:
+//   sweep.json          the base scene (every parameter but a/ell and Ca) and the last grid
+//   cases/a<A>_ca<C>/   one run folder per case (case_runs.hpp: input.toml, run.log, ...)
+//   slurm/              the case lists and array scripts of --slurm, and the tasks' logs
+//   database.csv        one row per finished case: the scene, the outcome, the metrics
+//   status.csv          one row per case folder: finished, queued or running, failed
+//   README.md           how the database was made
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <fstream>
+#include <functional>
+#include <map>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "compare/case_file.hpp"
+#include "compare/case_runs.hpp"
+#include "compare/cli.hpp"
+#include "compare/commands.hpp"
+#include "compare/figures.hpp"
+#include "compare/jobs.hpp"
+
+namespace capsule::compare {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string case_name(double ratio, double ca) {
+  return "a" + exact_number(ratio) + "_ca" + exact_number(ca);
+}
+
+common::Scene case_scene(const common::Scene& base, double ratio, double ca) {
+  common::Scene s = base;
+  s.size_ratio = ratio, s.ca = ca;
+  s.quiet = true, s.out.clear();
+  return s;
+}
+
+// Output of a shell command (its first line), or nullopt when it could not run or failed.
+std::optional<std::string> command_output(const std::string& cmd) {
+  std::unique_ptr<FILE, int (*)(FILE*)> p(popen((cmd + " 2>/dev/null").c_str(), "r"), pclose);
+  if (!p) return std::nullopt;
+  std::string out;
+  std::array<char, 256> buf;
+  while (std::fgets(buf.data(), buf.size(), p.get())) out += buf.data();
+  if (pclose(p.release()) != 0) return std::nullopt;
+  while (!out.empty() && (out.back() == '\n' || out.back() == '\r')) out.pop_back();
+  return out;
+}
+
+// A case handed to Slurm and still queued or running: its folder's slurm_job names the
+// array task, and squeue still lists it. Without squeue (no Slurm here) nothing is live.
+bool live_in_slurm(const fs::path& dir) {
+  std::ifstream in(dir / "slurm_job");
+  std::string task;
+  if (!(in >> task) || task.find_first_not_of("0123456789_") != std::string::npos) return false;
+  const std::optional<std::string> q = command_output("squeue -h -o %i -j " + task);
+  return q && !q->empty();
+}
+
+enum class CaseState { Finished, Live, Failed, NotRun };
+
+const char* state_name(CaseState s) {
+  switch (s) {
+    case CaseState::Finished:
+      return "finished";
+    case CaseState::Live:
+      return "queued_or_running";
+    case CaseState::Failed:
+      return "failed_or_interrupted";
+    case CaseState::NotRun:
+      return "not_run";
+  }
+  return "?";
+}
+
+CaseState case_state(const fs::path& dir) {
+  if (fs::exists(dir / "summary.json")) return CaseState::Finished;
+  if (live_in_slurm(dir)) return CaseState::Live;
+  if (fs::exists(dir / "run.log")) return CaseState::Failed;
+  return CaseState::NotRun;
+}
+
+// The cases of OUT/cases that belong to this sweep's base scene, in (a/ell, Ca) order: the
+// grid asked for now and any case folder made by an earlier call.
+struct Case {
+  double ratio, ca;
+  fs::path dir;
+};
+
+std::vector<Case> known_cases(const common::Scene& base, const fs::path& out,
+                              const std::vector<double>& ratios, const std::vector<double>& cas) {
+  std::map<std::pair<double, double>, fs::path> found;
+  for (double r : ratios)
+    for (double c : cas) found[{r, c}] = out / "cases" / case_name(r, c);
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(out / "cases", ec)) {
+    RawScene raw;
+    std::set<std::string> keys;
+    common::Scene s;
+    const fs::path input = e.path() / "input.toml";
+    if (!fs::is_regular_file(input) || read_case_file(input, raw, keys) || to_scene(raw, s))
+      continue;
+    if (scene_difference(s, case_scene(base, s.size_ratio, s.ca)).empty() &&
+        e.path().filename() == case_name(s.size_ratio, s.ca))
+      found[{s.size_ratio, s.ca}] = e.path();
+  }
+  std::vector<Case> all;
+  for (const auto& [key, dir] : found) all.push_back({key.first, key.second, dir});
+  return all;
+}
+
+double metric(const nlohmann::json& s, const char* name) {
+  const auto& m = s.contains("metrics") ? s["metrics"] : nlohmann::json::object();
+  return m.contains(name) && m[name].is_number() ? m[name].get<double>() : NAN;
+}
+
+// A CSV field: numbers exactly (so that two collections of the same runs compare equal),
+// empty where a metric is missing (NaN reads back as missing in pandas and gnuplot).
+std::string field(double v) {
+  return std::isfinite(v) ? exact_number(v) : "";
+}
+
+// database.csv and status.csv from the case folders; returns the counts per state.
+std::map<CaseState, int> collect(const std::vector<Case>& cases, const fs::path& out) {
+  std::map<CaseState, int> counts;
+  std::ofstream db(out / "database.csv.tmp"), st(out / "status.csv.tmp");
+  db << "size_ratio,ca,outcome,steady,length,axial_length,parachute_depth,apparent_size_ratio,"
+        "velocity,extra_pressure_drop,tau1_max,tau2_min,area,volume,time,steady_criterion,"
+        "steady_residual,pore,model,membrane,law,skalak_c,mesh_level,wall_element_size,"
+        "steady_solve,version\n";
+  st << "folder,size_ratio,ca,state,outcome,wall_seconds\n";
+  for (const Case& c : cases) {
+    const CaseState state = case_state(c.dir);
+    ++counts[state];
+    const nlohmann::json s = read_summary(c.dir);
+    const std::string outcome = s.is_null() ? "" : s.value("outcome", "");
+    st << c.dir.filename().string() << ',' << exact_number(c.ratio) << ',' << exact_number(c.ca)
+       << ',' << state_name(state) << ',' << outcome << ','
+       << (s.is_null() ? "" : field(s.value("wall_seconds", kNaN))) << '\n';
+    if (state != CaseState::Finished) continue;
+    const double length = metric(s, "length"), axial = metric(s, "axial_length");
+    const auto& mesh = s.contains("mesh") ? s["mesh"] : nlohmann::json::object();
+    db << exact_number(c.ratio) << ',' << exact_number(c.ca) << ',' << outcome << ','
+       << (outcome == "steady" ? 1 : 0) << ',' << field(length) << ',' << field(axial) << ','
+       << field(length - axial) << ',' << field(metric(s, "apparent_size_ratio")) << ','
+       << field(metric(s, "velocity")) << ',' << field(metric(s, "extra_pressure_drop")) << ','
+       << field(metric(s, "tau1_max")) << ',' << field(metric(s, "tau2_min")) << ','
+       << field(metric(s, "area")) << ',' << field(metric(s, "volume")) << ','
+       << field(s.value("time", kNaN)) << ',' << s.value("steady_criterion", "") << ','
+       << field(s.value("steady_residual", kNaN)) << ',' << s.value("pore", "") << ','
+       << s.value("model", "") << ',' << s.value("membrane", "") << ',' << s.value("law", "") << ','
+       << field(folder_scene(c.dir) ? folder_scene(c.dir)->skalak_c : kNaN) << ','
+       << s.value("mesh_level", 0) << ',' << field(mesh.value("wall_element_size", kNaN)) << ','
+       << (s.contains("steady_solve") ? 1 : 0) << ',' << s.value("version", "") << '\n';
+  }
+  db.close(), st.close();
+  fs::rename(out / "database.csv.tmp", out / "database.csv");
+  fs::rename(out / "status.csv.tmp", out / "status.csv");
+  return counts;
+}
+
+std::string joined(const std::vector<double>& v) {
+  std::string s;
+  for (double x : v) s += (s.empty() ? "" : ",") + exact_number(x);
+  return s;
+}
+
+// The sweep's command line, for README.md: the base scene's result-changing options.
+std::string command_line(const common::Scene& b, const std::vector<double>& ratios,
+                         const std::vector<double>& cas) {
+  std::ostringstream c;
+  c << "capsule sweep --model " << common::name(b.model) << " --pore " << common::name(b.pore)
+    << " --membrane " << common::name(b.membrane) << " --law " << common::name(b.law)
+    << " --skalak-c " << exact_number(b.skalak_c) << " --mesh " << b.mesh << " --t-end "
+    << exact_number(b.t_end) << " --steady-criterion " << common::name(b.steady_criterion)
+    << " --steady-tol " << exact_number(b.steady_tol) << " --wall-mesh "
+    << exact_number(b.wall_mesh) << (b.steady_solve ? " --steady" : "") << " --size-ratios "
+    << joined(ratios) << " --ca " << joined(cas);
+  return c.str();
+}
+
+std::string today() {
+  const std::time_t t = std::time(nullptr);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%d", std::gmtime(&t));
+  return buf;
+}
+
+void write_readme(const fs::path& out, const common::Scene& base, const std::vector<Case>& cases,
+                  const std::map<CaseState, int>& counts, const std::vector<double>& ratios,
+                  const std::vector<double>& cas) {
+  auto count = [&](CaseState s) { return counts.count(s) ? counts.at(s) : 0; };
+  std::ofstream r(out / "README.md");
+  r << "# capsule sweep: " << common::name(base.pore) << " pore, " << common::name(base.model)
+    << " model\n\n"
+    << "Collected on " << today() << " by capsule " << CAPSULE_VERSION << " from " << cases.size()
+    << " case folders in `cases/` (" << count(CaseState::Finished) << " finished, "
+    << count(CaseState::Live) << " queued or running, " << count(CaseState::Failed)
+    << " failed or interrupted, " << count(CaseState::NotRun) << " not run).\n\n"
+    << "Last grid asked for:\n\n    " << command_line(base, ratios, cas) << "\n\n"
+    << "Every case is a `capsule run` folder (`cases/a<a/ell>_ca<Ca>/`, its `case.toml`\n"
+    << "reproduces it). `database.csv` has one row per finished case, sorted by a/ell then Ca:\n"
+    << "lengths in ell, velocity v_O / V, extra_pressure_drop in mu V / ell, tensions in G_s,\n"
+    << "parachute_depth = length - axial_length, apparent_size_ratio = a_app / ell (the yz\n"
+    << "profile revolved about the axis, the paper's section 4.3), steady = 1 when the\n"
+    << "outcome is steady (by `steady_criterion` to `steady_residual`); an empty field is a\n"
+    << "metric the run did not give. `status.csv` lists every case folder and its state.\n";
+}
+
+int write_slurm(const std::string& program, const std::vector<Case>& todo, const fs::path& out,
+                int cpus, const std::string& options, bool submit) {
+  const fs::path dir = out / "slurm";
+  fs::create_directories(dir);
+  const std::string stamp = std::to_string(std::chrono::duration_cast<std::chrono::seconds>(
+                                               std::chrono::system_clock::now().time_since_epoch())
+                                               .count());
+  const fs::path list = fs::absolute(dir / ("cases_" + stamp + ".txt"));
+  const fs::path script = fs::absolute(dir / ("array_" + stamp + ".sbatch"));
+  {
+    std::ofstream l(list);
+    for (const Case& c : todo) l << c.dir.filename().string() << '\n';
+    std::ofstream s(script);
+    s << "#!/bin/bash\n"
+      << "#SBATCH --job-name=capsule-sweep\n"
+      << "#SBATCH --array=0-" << todo.size() - 1 << "\n"
+      << "#SBATCH --cpus-per-task=" << cpus << "\n"
+      << "#SBATCH --output=" << fs::absolute(dir).string() << "/%A_%a.log\n"
+      << "# Written by capsule sweep --slurm: task K runs the case on line K + 1 of\n"
+      << "# " << list.string() << " into its folder, as `capsule sweep --jobs` would.\n"
+      << "set -euo pipefail\n"
+      << "case=$(sed -n \"$((SLURM_ARRAY_TASK_ID + 1))p\" '" << list.string() << "')\n"
+      << "exec '" << program << "' sweep --run-case '" << fs::absolute(out / "cases").string()
+      << "'/\"$case\"\n";
+  }
+  std::printf("wrote %s (%zu cases) and %s\n", script.string().c_str(), todo.size(),
+              list.string().c_str());
+  if (!submit) {
+    std::printf("submit with: sbatch %s%s\n", options.empty() ? "" : (options + " ").c_str(),
+                script.string().c_str());
+    return 0;
+  }
+  const std::optional<std::string> job =
+      command_output("sbatch --parsable " + options + " '" + script.string() + "'");
+  if (!job || job->empty() || job->find_first_not_of("0123456789;") != std::string::npos) {
+    std::fprintf(stderr,
+                 "capsule sweep: internal error: sbatch failed (run `sbatch %s` to see "
+                 "why)\n",
+                 script.string().c_str());
+    return 1;
+  }
+  const std::string id = job->substr(0, job->find(';'));  // "id;cluster" on federations
+  for (std::size_t k = 0; k < todo.size(); ++k)
+    std::ofstream(todo[k].dir / "slurm_job") << id << '_' << k << '\n';
+  std::printf(
+      "submitted Slurm job array %s (%zu tasks); when it has finished: capsule sweep "
+      "--collect --out %s\n",
+      id.c_str(), todo.size(), out.string().c_str());
+  return 0;
+}
+
+// database.csv, status.csv and README.md from the case folders, and the counts printed.
+void report(const common::Scene& base, const fs::path& out, const std::vector<double>& ratios,
+            const std::vector<double>& cas, const std::vector<Case>& cases) {
+  const std::map<CaseState, int> counts = collect(cases, out);
+  write_readme(out, base, cases, counts, ratios, cas);
+  auto count = [&](CaseState s) { return counts.count(s) ? counts.at(s) : 0; };
+  std::printf(
+      "%d finished, %d queued or running, %d failed or interrupted, %d not run\n"
+      "wrote %s\n",
+      count(CaseState::Finished), count(CaseState::Live), count(CaseState::Failed),
+      count(CaseState::NotRun), (out / "database.csv").string().c_str());
+}
+
+}  // namespace
+
+int sweep_command(const std::string& program, const SweepOptions& o, const fs::path& out) {
+  const common::Scene& base = o.base;
+  // One base scene per folder: a sweep.json of another scene is refused, not mixed in.
+  if (const nlohmann::json old = read_json(out / "sweep.json"); !old.is_null()) {
+    const std::optional<common::Scene> s =
+        common::scene_from_json(old.value("scene", nlohmann::json::object()).dump());
+    const std::string diff = s ? scene_difference(case_scene(*s, base.size_ratio, base.ca),
+                                                  case_scene(base, base.size_ratio, base.ca))
+                               : "an unreadable scene";
+    if (!diff.empty())
+      return input_error("sweep", "--out: " + out.string() +
+                                      " is not allowed; allowed: a new folder or one of a "
+                                      "sweep of the same scene (it holds " +
+                                      diff + ")");
+  }
+  fs::create_directories(out / "cases");
+  {
+    nlohmann::json j = {{"scene", nlohmann::json::parse(common::scene_to_json(base))},
+                        {"size_ratios", o.ratios},
+                        {"ca", o.cas},
+                        {"version", CAPSULE_VERSION}};
+    std::ofstream(out / "sweep.json") << j.dump(2) << '\n';
+  }
+  const std::vector<Case> cases = known_cases(base, out, o.ratios, o.cas);
+  std::vector<Case> todo;
+  if (!o.collect_only)
+    for (const Case& c : cases) {
+      const CaseState st = case_state(c.dir);
+      if (st == CaseState::Finished || st == CaseState::Live) continue;
+      // The input of a case is written before it is queued, so a Slurm task finds it.
+      fs::create_directories(c.dir);
+      std::ofstream(c.dir / "input.toml")
+          << case_toml(case_scene(base, c.ratio, c.ca), "a case of capsule sweep");
+      todo.push_back(c);
+    }
+  if (!base.quiet)
+    std::fprintf(stderr, "sweep: %zu cases, %zu to run\n", cases.size(), todo.size());
+  if (o.slurm && !todo.empty())
+    if (const int rc = write_slurm(program, todo, out, base.threads, o.slurm_options, o.submit))
+      return rc;
+  int failures = 0;
+  if (!o.slurm && !o.collect_only) {
+    std::vector<std::function<bool()>> jobs;
+    for (const Case& c : todo) {
+      char label[96];
+      std::snprintf(label, sizeof label, "sweep: a/ell = %g, Ca = %g", c.ratio, c.ca);
+      jobs.push_back([&program, c, base, label = std::string(label)] {
+        return run_case(program, {case_scene(base, c.ratio, c.ca), c.dir, label}, base.quiet);
+      });
+    }
+    const std::vector<bool> ok = run_jobs(jobs, o.jobs);
+    failures = int(std::count(ok.begin(), ok.end(), false));
+  }
+  report(base, out, o.ratios, o.cas, cases);
+  return failures == 0 ? 0 : 1;
+}
+
+int sweep_collect(const fs::path& out) {
+  const nlohmann::json j = read_json(out / "sweep.json");
+  const std::optional<common::Scene> base = j.is_object() && j.contains("scene")
+                                                ? common::scene_from_json(j["scene"].dump())
+                                                : std::nullopt;
+  if (!base || !j.contains("size_ratios") || !j.contains("ca"))
+    return input_error("sweep", "--out: " + out.string() +
+                                    " is not allowed; allowed: a sweep folder (with a valid "
+                                    "sweep.json)");
+  const auto ratios = j["size_ratios"].get<std::vector<double>>();
+  const auto cas = j["ca"].get<std::vector<double>>();
+  report(*base, out, ratios, cas, known_cases(*base, out, ratios, cas));
+  return 0;
+}
+
+int sweep_task(const std::string& program, const fs::path& dir) {
+  return run_case_folder(program, dir);
+}
+
+}  // namespace capsule::compare
