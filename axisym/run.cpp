@@ -222,6 +222,12 @@ common::RunResult run(const common::Scene& s, const RunControl& control,
   return res;
 }
 
+common::SteadyStability steady_stability(const common::Scene& s, const std::vector<double>& y) {
+  Model model(model_options(s));
+  AxisymDynamics dyn(model);
+  return common::steady_stability(dyn, y);
+}
+
 common::SteadyBranch steady_branch_krylov(const common::Scene& s,
                                           const std::vector<double>& y_start,
                                           const common::SteadyBranchOptions& o) {

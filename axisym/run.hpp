@@ -34,6 +34,9 @@ common::RunResult run(const common::Scene& s, const RunControl& control = {},
 /// The yz profile and metrics of the model's current shape.
 common::Profile profile_of(const Model& m);
 
+/// The stability check of a steady solve (common/steady_solve.hpp) at the state y of s.
+common::SteadyStability steady_stability(const common::Scene& s, const std::vector<double>& y);
+
 /// The common branch continuation (common/steady_branch.hpp, the one the 3D model uses) on
 /// this model, from the steady state y_start at s.ca: a cross-check of steady_branch
 /// (steady.hpp), which solves the same branch another way.

@@ -480,7 +480,23 @@ DriverResult solve_from_time_stepping(Dynamics& m, const Integration& how,
   char name[160];
   std::snprintf(name, sizeof name, "the time-stepped state at t = %.3g (%s, %.1f s)", d.time,
                 std::string(outcome_name(d.outcome)).c_str(), d.wall_seconds);
-  return steady_drive(m, how, control, scene_to_json(s), d.state, before + name, report, o);
+  DriverResult r =
+      steady_drive(m, how, control, scene_to_json(s), d.state, before + name, report, o);
+  if (report.solve.converged) return r;
+  // No convergence from the state the flow reaches either: the answer is time stepping's, not
+  // "diverged" (a/R 0.9, Ca 0.117, 3D level 2, tension-field: the solve stalled at 0.1 from a
+  // state time stepping had nearly settled; above Ca_max the flow elongates). A run that stopped
+  // early, at the loose tolerance or at kFirstGuessTime, is run again to the outcome by the
+  // run's own criterion.
+  const bool early =
+      d.outcome == Outcome::Steady || (d.outcome == Outcome::TimeLimit && d.time < how.t_end);
+  if (early && control.progress)
+    control.progress("steady: no convergence from " + std::string(name) +
+                     "; time stepping to the outcome by the run's criterion");
+  DriverResult t = early ? drive(m, how, control, scene_to_json(s)) : d;
+  t.note = "steady solve: " + report.solve.note + " from " + before + name +
+           "; the outcome is time stepping's" + (t.note.empty() ? "" : "; " + t.note);
+  return t;
 }
 
 }  // namespace
@@ -499,12 +515,21 @@ DriverResult drive_scene(Dynamics& m, const Integration& how, const RunControl& 
     return solve_from_time_stepping(m, how, control, s, kFirstGuessTime, "", *report, o);
   DriverResult d = steady_drive(m, how, control, scene_to_json(s), control.first_guess,
                                 control.first_guess_name, *report, o);
-  if (report->solve.converged) return d;
+  if (report->solve.converged && d.outcome != Outcome::UnstableEquilibrium) return d;
   // The given guess did not lead to a steady state (the 3D plain membrane buckles away from
-  // the axisymmetric shape where it is compressed): time stepping to the run's own outcome,
-  // then the solve from there (3D level 2, a/R 1.1, Ca 0.05: steady at t = 12.1, then 6 steps).
+  // the axisymmetric shape where it is compressed), or led to one time stepping leaves (3D
+  // level 2, tension-field, a/R 0.9, Ca 0.08: rightmost eigenvalue +0.12 near the
+  // axisymmetric shape): time stepping to the run's own outcome, then the solve from there
+  // (3D level 2, a/R 1.1, Ca 0.05: steady at t = 12.1, then 6 steps).
+  char unstable[96];
+  std::snprintf(unstable, sizeof unstable,
+                "an equilibrium time stepping leaves, rightmost eigenvalue %.3g",
+                report->solve.stability.rightmost);
   const std::string before =
-      "after no convergence from " + control.first_guess_name + " (" + report->solve.note + "): ";
+      "after " +
+      std::string(report->solve.converged ? unstable
+                                          : "no convergence (" + report->solve.note + ")") +
+      " from " + control.first_guess_name + ": ";
   if (control.progress) control.progress("steady: " + before + "time stepping to the outcome");
   return solve_from_time_stepping(m, how, control, s, how.t_end, before, *report, o);
 }

@@ -87,11 +87,11 @@ TEST(SteadySolve, UnstableEquilibriumIsNotTheAnswer) {
   // Ca_max = 0.06568 (a saddle-node: the least stable pair of eigenvalues -0.29 +- 0.22i at
   // Ca = 0.06 merges on the real axis and crosses zero there; measured along the branch:
   // -0.054 at Ca 0.06562 before the fold, +0.020 at the fold, +0.128 at 0.06561 after it).
-  // Started just past the fold, the solve lands on that equilibrium and must call it
-  // unstable; at the same Ca from its default first guess (BDF to t = 2) it must end on a
-  // stable, verified shape away from it. (Measured: not the lower branch, L 3.53, but a
-  // longer one, L 3.757: the branch turns again at Ca = 0.06476 and is stable beyond, so
-  // that Ca in [0.06476, 0.06568] has two stable steady shapes.)
+  // Started just past the fold, the solve lands on that equilibrium, must call it unstable
+  // and go on (time stepping, then the solve from there) to the stable, verified shape the
+  // flow reaches, away from it; the same from its default first guess (BDF to t = 2). (Measured:
+  // not the lower branch, L 3.53, but a longer one, L 3.757: the branch turns again at Ca = 0.06476
+  // and is stable beyond, so that Ca in [0.06476, 0.06568] has two stable steady shapes.)
   common::Scene s;
   s.quiet = true;
   axisym::BranchOptions o;
@@ -110,10 +110,13 @@ TEST(SteadySolve, UnstableEquilibriumIsNotTheAnswer) {
   c.first_guess_name = "the branch just past its fold";
   const common::RunResult r = axisym::run(s, c);
   ASSERT_TRUE(r.steady_solve.has_value());
-  EXPECT_TRUE(r.steady_solve->solve.converged);
-  EXPECT_EQ(r.outcome, common::Outcome::UnstableEquilibrium) << r.note;
-  EXPECT_GT(r.steady_solve->solve.stability.rightmost, 0.05);
-  EXPECT_NEAR(r.metrics.length, upper.length, 1e-3 * upper.length);
+  EXPECT_NE(r.steady_solve->first_guess.find("an equilibrium time stepping leaves"),
+            std::string::npos)
+      << r.steady_solve->first_guess;
+  expect_verified(r);
+  EXPECT_GT(std::abs(r.metrics.length - upper.length), 0.02);
+  // The unstable equilibrium itself, checked directly.
+  EXPECT_GT(axisym::steady_stability(s, upper.state).rightmost, 0.05);
 
   const common::RunResult other = axisym::run(s);
   expect_verified(other);
