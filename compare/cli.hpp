@@ -91,6 +91,7 @@ std::unique_ptr<Subcommand> add_compare(CLI::App& parent, const std::string& pro
 std::unique_ptr<Subcommand> add_study(CLI::App& parent);
 std::unique_ptr<Subcommand> add_plot(CLI::App& parent);
 std::unique_ptr<Subcommand> add_bench(CLI::App& parent);
+std::unique_ptr<Subcommand> add_infer(CLI::App& parent);
 std::unique_ptr<Subcommand> add_sweep(CLI::App& parent, const std::string& program);
 
 }  // namespace capsule::compare

@@ -49,9 +49,13 @@ std::string gnuplot_number(double v) {
   return s.str();
 }
 
-fs::path gnuplot_template_dir() {
+fs::path data_dir() {
   const char* env = std::getenv("CAPSULE_DATA_DIR");
-  return fs::path(env && *env ? env : CAPSULE_DATA_DIR) / "gnuplot";
+  return fs::path(env && *env ? env : CAPSULE_DATA_DIR);
+}
+
+fs::path gnuplot_template_dir() {
+  return data_dir() / "gnuplot";
 }
 
 std::string fill_template(const std::string& templ,

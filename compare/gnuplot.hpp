@@ -36,6 +36,10 @@ struct Figure {
 /// precision the figure titles and ranges have always had.
 std::string gnuplot_number(double v);
 
+/// The data folder: $CAPSULE_DATA_DIR when set, else the source tree's data/ (templates,
+/// reference tables, the shipped databases).
+std::filesystem::path data_dir();
+
 /// The folder of the templates: $CAPSULE_DATA_DIR/gnuplot when that variable is set, else
 /// the source tree's data/gnuplot (the compile definition CAPSULE_DATA_DIR).
 std::filesystem::path gnuplot_template_dir();

@@ -89,7 +89,7 @@ int main(int argc, char** argv) {
   const std::string program = ec ? std::string(argv[0]) : self.string();
   const std::unique_ptr<Subcommand> commands[] = {
       add_run(app),  add_camax(app), add_compare(app, program), add_study(app),
-      add_plot(app), add_bench(app), add_sweep(app, program)};
+      add_plot(app), add_bench(app), add_sweep(app, program),   add_infer(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace fs = std::filesystem;
 
@@ -136,5 +137,24 @@ TEST(Cli, SweepRefusesBadInputAndWritesNothing) {
     EXPECT_EQ(lines(r.err), 1) << args << ": " << r.err;
     EXPECT_NE(r.err.find("allowed"), std::string::npos) << r.err;
     EXPECT_FALSE(fs::exists(out)) << args;
+  }
+}
+
+TEST(Cli, InferRefusesBadInput) {
+  const std::string m = " --length 1.7 --apparent-size 0.85";
+  for (const std::string& args : std::vector<std::string>{
+           "infer --length 1.7", "infer --apparent-size 0.85", "infer --pore hexagon" + m,
+           "infer --length -1 --apparent-size 0.85", "infer --length 1.7 --apparent-size 2",
+           "infer --length 1.7 --apparent-size x", "infer" + m + " --length-error 1.7",
+           "infer --apparent-size 0.85 --length-error 0.1", "infer" + m + " --velocity 0.0066",
+           "infer" + m + " --viscosity 1",
+           "infer" + m +
+               " --velocity 0.0066 --viscosity 1 --mean-velocity 0.005 --velocity-ratio 1.3",
+           "infer" + m + " --viscosity 1 --mean-velocity 0.005", "infer --pore square --mesh 2" + m,
+           "infer --pore circle --mesh 0" + m, "infer --database /nonexistent/database.csv" + m}) {
+    const Result r = capsule(args);
+    EXPECT_EQ(r.status, 2) << args << ": " << r.err;
+    EXPECT_EQ(lines(r.err), 1) << args << ": " << r.err;
+    EXPECT_NE(r.err.find("allowed"), std::string::npos) << r.err;
   }
 }
