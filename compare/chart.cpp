@@ -163,7 +163,9 @@ int chart_command(const std::string& program, const common::Scene& base,
   const bool plotted = render_figures(
       out, "chart.gp", "# written by capsule compare --chart; redraw with `gnuplot chart.gp`",
       {{"chart",
-        {{"SIZE_RATIO", gnuplot_number(base.size_ratio)}, {"LEVEL", std::to_string(base.mesh)}}}},
+        {{"SIZE_RATIO", gnuplot_number(base.size_ratio)},
+         {"LEVEL", std::to_string(base.mesh)},
+         {"MEMBRANE", std::string(common::name(base.membrane))}}}},
       kGridCanvas);
   std::printf("%8s %10s %10s %10s %10s %10s %10s %8s\n", "Ca", "L_axisym", "L_3d", "v_axisym",
               "v_3d", "s_axisym", "s_3d", "ratio");

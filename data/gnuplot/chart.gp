@@ -1,8 +1,8 @@
 # chart: both models over Ca on one circular-pore scene (chart.csv, one row per Ca: the
 # axisymmetric column of each quantity, then the 3D one). capsule fills in SIZE_RATIO and
-# LEVEL (the 3D mesh level), each between at signs.
+# LEVEL (the 3D mesh level) and MEMBRANE (plain or tension-field), each between at signs.
 set datafile separator ','
-set multiplot layout 2,2 title 'a / R = @SIZE_RATIO@, circular pore: axisymmetric (level 3) and 3D (level @LEVEL@)'
+set multiplot layout 2,2 title 'a / R = @SIZE_RATIO@, circular pore, @MEMBRANE@ membrane: axisymmetric (level 3) and 3D (level @LEVEL@)'
 set xlabel 'Ca'
 set key top left
 set ylabel 'length L / R'

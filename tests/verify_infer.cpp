@@ -1,0 +1,53 @@
+// capsule infer against the model itself (issue 12 item 4): a circular-pore run off the
+// database grid, fed to the inversion as measurements, must come back as its own a/ell and
+// Ca inside the reported interval, from the shipped database (interpolated) and from the
+// axisymmetric model solved directly.
+
+#include <gtest/gtest.h>
+
+#include <memory>
+
+#include "axisym/run.hpp"
+#include "compare/infer.hpp"
+
+using namespace capsule;
+using namespace capsule::compare;
+
+namespace {
+
+const std::filesystem::path kDatabase =
+    std::filesystem::path(CAPSULE_DATA_DIR) / "circle_pore" / "database.csv";
+
+// The steady metrics of the axisymmetric model at (a, Ca), level 3: the "measurement".
+InferInput measured_run(double a, double ca) {
+  common::Scene s;
+  s.size_ratio = a, s.ca = ca, s.steady_solve = true, s.quiet = true;
+  const common::RunResult r = axisym::run(s);
+  EXPECT_EQ(r.outcome, common::Outcome::Steady);
+  InferInput in;
+  in.metric[kLength] = {r.metrics.length, 0.01};
+  in.metric[kApparentSize] = {r.metrics.apparent_size_ratio, 0.005};
+  return in;
+}
+
+}  // namespace
+
+TEST(InferCircle, RunOffTheGridComesBackInsideTheInterval) {
+  // Between the grid's a/ell (0.95, 1.0) and Ca (0.04, 0.05).
+  const double a = 0.97, ca = 0.045;
+  const InferInput in = measured_run(a, ca);
+  auto db = std::make_shared<DatabaseModel>(kDatabase);
+  const InferResult from_table = infer(*db, in);
+  ASSERT_EQ(from_table.status, "ok") << from_table.message;
+  EXPECT_LT(std::abs(from_table.a - a), from_table.a_error);
+  EXPECT_LT(std::abs(from_table.ca - ca), from_table.ca_error);
+
+  common::Scene base;
+  AxisymModel solved(base, db);
+  const InferResult direct = infer(solved, in);
+  ASSERT_EQ(direct.status, "ok") << direct.message;
+  // Solved directly the answer is the run's own, to the fit's tolerance.
+  EXPECT_NEAR(direct.a, a, 1e-3);
+  EXPECT_NEAR(direct.ca, ca, 0.01 * ca);
+  EXPECT_LT(direct.evaluations, 60);
+}
