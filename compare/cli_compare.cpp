@@ -30,6 +30,10 @@ class CompareCommand final : public Subcommand {
     app->add_option("--jobs", jobs_, "--chart: cases run at once, 1..64")
         ->capture_default_str()
         ->type_name("INTEGER");
+    app->add_option("--pores", pores_,
+                    "circle,square: the 3D model in both pores at the same a/ell and Ca (the "
+                    "paper's figures 7-10): pores.json and pores.{png,pdf}")
+        ->type_name("LIST");
     app->add_flag("--camax", camax_,
                   "Ca_max of both models over --size-ratios (axisym level 3, 3D at each of "
                   "--levels): camax.csv and camax.{png,pdf}; resumes from OUT");
@@ -49,6 +53,11 @@ class CompareCommand final : public Subcommand {
       return input_error("compare",
                          "--chart: given with --camax is not allowed; allowed: one of --chart, "
                          "--camax, or neither");
+    if (app->count("--pores") > 0 && (camax_ || chart_))
+      return input_error("compare",
+                         "--pores: given with --chart or --camax is not allowed; "
+                         "allowed: one of --pores, --chart, --camax");
+    if (app->count("--pores") > 0) return pores();
     if (camax_) return camax_table();
     if (chart_) return chart();
     if (const std::string e =
@@ -105,6 +114,25 @@ class CompareCommand final : public Subcommand {
     return camax_table_command(s, rs, ls, *t, out);
   }
 
+  int pores() {
+    if (const std::string e =
+            unused_option(*app,
+                          {"--pores", "--size-ratio", "--ca", "--mesh", "--law", "--skalak-c",
+                           "--membrane", "--t-end", "--threads", "--out", "--quiet"},
+                          "compare --pores");
+        !e.empty())
+      return input_error("compare", e);
+    if (pores_ != "circle,square")
+      return input_error("compare",
+                         "--pores: " + pores_ + " is not allowed; allowed: circle,square");
+    common::Scene s;
+    if (const auto err = to_scene(raw_, s)) return input_error("compare", err->message());
+    fs::path out;
+    if (const std::string e = choose_out(*app, s.out, default_out("pores", s), out); !e.empty())
+      return input_error("compare", e);
+    return pores_command(s, out);
+  }
+
   int chart() {
     // Each case runs one thread (--jobs of them at once).
     if (const std::string e =
@@ -136,6 +164,7 @@ class CompareCommand final : public Subcommand {
   std::string program_;
   RawScene raw_;
   bool chart_ = false, camax_ = false;
+  std::string pores_;
   std::string jobs_ = "2", ratios_ = "0.8,0.9,1.0,1.1", levels_ = "1,2", tol_ = "0.05";
 };
 

@@ -51,6 +51,10 @@ int convergence_study(bool quick, const std::filesystem::path& out);
 /// base.mesh); writes axisym/, threed/, comparison.json and the figures into out.
 int compare_command(const common::Scene& base, const std::filesystem::path& out);
 
+/// The 3D model on the scene of `base` in the circular and the square pore (pores.cpp):
+/// circle/, square/, pores.json and pores.{png,pdf} into out.
+int pores_command(const common::Scene& base, const std::filesystem::path& out);
+
 /// Both models over the list `cas` (one `program run` process per case, `jobs` at a
 /// time; finished cases are kept); writes chart.csv and chart.{png,pdf} into out.
 int chart_command(const std::string& program, const common::Scene& base,

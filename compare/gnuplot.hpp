@@ -21,6 +21,9 @@ inline const Canvas kProfileCanvas{"size 1100,560 enhanced font 'Sans,12'",
 /// Two panels side by side (camax and the studies).
 inline const Canvas kPairCanvas{"size 1100,450 enhanced font 'Sans,11'",
                                 "size 7.5in,3.2in enhanced font 'Sans,9'"};
+/// Three panels side by side (compare --pores).
+inline const Canvas kTripleCanvas{"size 1500,520 enhanced font 'Sans,11'",
+                                  "size 10in,3.5in enhanced font 'Sans,9'"};
 /// Four panels, two by two (the chart).
 inline const Canvas kGridCanvas{"size 1100,800 enhanced font 'Sans,11'",
                                 "size 7.5in,5.5in enhanced font 'Sans,9'"};

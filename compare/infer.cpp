@@ -261,18 +261,19 @@ InferResult infer(ForwardModel& model, const InferInput& in) {
     return res;
   }
   // Levenberg-Marquardt in (a, ln Ca); derivatives by central differences.
+  // Forward differences (each evaluation of a solved model costs seconds; the point itself
+  // is cached), backward at the domain's upper edge: steps of 2e-3 in a/ell and ln Ca.
   const double ha = 2e-3, hl = 2e-3;
+  auto beside = [](double x, double h, double hi) { return x + h <= hi ? x + h : x - h; };
   auto jacobian = [&](double a0, double ca0, Eigen::MatrixXd& J) {
     J.resize(long(fit.used.size()), 2);
-    const double a1 = std::clamp(a0 - ha, d[0], d[1]), a2 = std::clamp(a0 + ha, d[0], d[1]);
-    const double l0 = std::log(ca0);
-    const double c1 = std::clamp(std::exp(l0 - hl), d[2], d[3]),
-                 c2 = std::clamp(std::exp(l0 + hl), d[2], d[3]);
-    const auto ra1 = fit.residual(a1, ca0, model), ra2 = fit.residual(a2, ca0, model);
-    const auto rc1 = fit.residual(a0, c1, model), rc2 = fit.residual(a0, c2, model);
-    if (!ra1 || !ra2 || !rc1 || !rc2 || a2 == a1 || c2 == c1) return false;
-    J.col(0) = (*ra2 - *ra1) / (a2 - a1);
-    J.col(1) = (*rc2 - *rc1) / (std::log(c2) - std::log(c1));
+    const double a2 = beside(a0, ha, d[1]);
+    const double c2 = std::exp(beside(std::log(ca0), hl, std::log(d[3])));
+    const auto r0 = fit.residual(a0, ca0, model);
+    const auto ra = fit.residual(a2, ca0, model), rc = fit.residual(a0, c2, model);
+    if (!r0 || !ra || !rc) return false;
+    J.col(0) = (*ra - *r0) / (a2 - a0);
+    J.col(1) = (*rc - *r0) / (std::log(c2) - std::log(ca0));
     return true;
   };
   std::optional<Eigen::VectorXd> r0 = fit.residual(a, ca, model);
@@ -299,7 +300,8 @@ InferResult infer(ForwardModel& model, const InferInput& in) {
       if (rn && rn->squaredNorm() < r.squaredNorm()) {
         // Converged when the step is below 1e-5 (in a/ell and ln Ca), far inside any error:
         // each evaluation of a solved model costs a second or more.
-        moved = std::abs(an - a) > 1e-5 || std::abs(std::log(cn / ca)) > 1e-5;
+        // Or when the fit is a thousandth of a standard error from the measurements.
+        moved = (std::abs(an - a) > 1e-5 || std::abs(std::log(cn / ca)) > 1e-5) && rms(*rn) > 1e-3;
         a = an, ca = cn, r = *rn, lambda = std::max(1e-6, lambda / 4);
         if (!moved) break;
       } else {
@@ -357,16 +359,15 @@ InferResult infer(ForwardModel& model, const InferInput& in) {
   }
   // v_O / V of the model and its error, through (a, ln Ca).
   {
-    const double a1 = std::clamp(a - ha, d[0], d[1]), a2 = std::clamp(a + ha, d[0], d[1]);
-    const double c1 = std::clamp(ca * std::exp(-hl), d[2], d[3]),
-                 c2 = std::clamp(ca * std::exp(hl), d[2], d[3]);
-    const auto fa1 = model.at(a1, ca), fa2 = model.at(a2, ca);
-    const auto fc1 = model.at(a, c1), fc2 = model.at(a, c2);
-    if (fa1 && fa2 && fc1 && fc2) {
+    const double a2 = beside(a, ha, d[1]);
+    const double c2 = std::exp(beside(std::log(ca), hl, std::log(d[3])));
+    const auto f0 = model.at(a, ca), fa = model.at(a2, ca), fc = model.at(a, c2);
+    if (f0 && fa && fc) {
       // g = ln(v Ca): var(g) = grad^T C grad, with d ln Ca / d ln Ca = 1.
       const Eigen::Vector2d gv(
-          (std::log((*fa2)[3]) - std::log((*fa1)[3])) / (a2 - a1),
-          (std::log((*fc2)[3]) - std::log((*fc1)[3])) / (std::log(c2) - std::log(c1)));
+          (std::log((*fa)[kVelocityRatio]) - std::log((*f0)[kVelocityRatio])) / (a2 - a),
+          (std::log((*fc)[kVelocityRatio]) - std::log((*f0)[kVelocityRatio])) /
+              (std::log(c2) - std::log(ca)));
       res.velocity_ratio_error = res.velocity_ratio * std::sqrt(gv.dot(C * gv));
       const Eigen::Vector2d gs = gv + Eigen::Vector2d(0.0, 1.0);
       const double rel_model = std::sqrt(gs.dot(C * gs));

@@ -78,8 +78,10 @@ TEST(Cli, CompareAndPlotRefuseBadInput) {
         "plot /nonexistent_capsule_folder", "compare --camax --levels 0 --out /proc/x",
         "compare --camax --size-ratios 0.9,2 --out /proc/x", "compare --camax --tol 0.7",
         "camax --bracket 0.05 --out /proc/x", "camax --bracket 0.06,0.05 --out /proc/x",
-        "study stiffness --out /proc/x", "study film --out /proc/x",
-        "camax --steady --out /proc/x"}) {
+        "study stiffness --out /proc/x", "study film --out /proc/x", "camax --steady --out /proc/x",
+        "compare --pores circle --out /proc/x",
+        "compare --pores circle,square --chart --out /proc/x",
+        "compare --pores circle,square --jobs 2 --out /proc/x"}) {
     const Result r = capsule(args);
     EXPECT_EQ(r.status, 2) << args << ": " << r.err;
     EXPECT_EQ(lines(r.err), 1) << args << ": " << r.err;

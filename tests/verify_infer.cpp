@@ -18,10 +18,10 @@ namespace {
 const std::filesystem::path kDatabase =
     std::filesystem::path(CAPSULE_DATA_DIR) / "circle_pore" / "database.csv";
 
-// The steady metrics of the axisymmetric model at (a, Ca), level 3: the "measurement".
-InferInput measured_run(double a, double ca) {
+// The steady metrics of the axisymmetric model at (a, Ca) and `level`: the "measurement".
+InferInput measured_run(double a, double ca, int level) {
   common::Scene s;
-  s.size_ratio = a, s.ca = ca, s.steady_solve = true, s.quiet = true;
+  s.size_ratio = a, s.ca = ca, s.mesh = level, s.steady_solve = true, s.quiet = true;
   const common::RunResult r = axisym::run(s);
   EXPECT_EQ(r.outcome, common::Outcome::Steady);
   InferInput in;
@@ -35,13 +35,14 @@ InferInput measured_run(double a, double ca) {
 TEST(InferCircle, RunOffTheGridComesBackInsideTheInterval) {
   // Between the grid's a/ell (0.95, 1.0) and Ca (0.04, 0.05).
   const double a = 0.97, ca = 0.045;
-  const InferInput in = measured_run(a, ca);
+  const InferInput in = measured_run(a, ca, 3);  // the database's level
   auto db = std::make_shared<DatabaseModel>(kDatabase);
   const InferResult from_table = infer(*db, in);
   ASSERT_EQ(from_table.status, "ok") << from_table.message;
   EXPECT_LT(std::abs(from_table.a - a), from_table.a_error);
   EXPECT_LT(std::abs(from_table.ca - ca), from_table.ca_error);
 
+  // Solved directly (level 3, 2-3 s per solve with its stability check and verification).
   common::Scene base;
   AxisymModel solved(base, db);
   const InferResult direct = infer(solved, in);
