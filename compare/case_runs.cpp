@@ -16,20 +16,14 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// Single quotes for the shell; a quote inside a path closes, escapes and reopens.
-std::string quoted(const std::string& s) {
-  std::string q = "'";
-  for (char ch : s) q += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
-  return q + "'";
-}
-
 // The folder's run: partial/ of an interrupted attempt is removed first, so the run never
 // meets another run's files there and needs no --overwrite.
 bool run_in(const std::string& program, const fs::path& dir) {
   fs::remove_all(dir / "partial");
-  const std::string cmd =
-      quoted(program) + " run --quiet --case " + quoted((dir / "input.toml").string()) + " --out " +
-      quoted((dir / "partial").string()) + " > " + quoted((dir / "run.log").string()) + " 2>&1";
+  const std::string cmd = shell_quoted(program) + " run --quiet --case " +
+                          shell_quoted((dir / "input.toml").string()) + " --out " +
+                          shell_quoted((dir / "partial").string()) + " > " +
+                          shell_quoted((dir / "run.log").string()) + " 2>&1";
   const int status = std::system(cmd.c_str());
   const bool ok = status == 0 && fs::exists(dir / "partial" / "summary.json");
   if (ok) {
@@ -63,6 +57,12 @@ int run_case_folder(const std::string& program, const fs::path& dir) {
                        "--run-case: " + dir.string() +
                            " is not allowed; allowed: a case folder with a valid input.toml");
   return run_in(program, dir) ? 0 : 1;
+}
+
+std::string shell_quoted(const std::string& s) {
+  std::string q = "'";
+  for (char ch : s) q += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
+  return q + "'";
 }
 
 std::string foreign_case(const CaseRun& c) {

@@ -33,6 +33,9 @@ int run_case_folder(const std::string& program, const std::filesystem::path& dir
 /// differs in a parameter that changes the result, or is missing; "" if it can.
 std::string foreign_case(const CaseRun& c);
 
+/// s in single quotes for the shell (a quote inside closes, escapes and reopens).
+std::string shell_quoted(const std::string& s);
+
 /// dir/summary.json, or null when there is none (the case did not finish).
 nlohmann::json read_summary(const std::filesystem::path& dir);
 

@@ -127,6 +127,10 @@ class InferCommand final : public Subcommand {
     const fs::path db = app->count("--database") > 0
                             ? fs::path(database_)
                             : data_dir() / (pore_ + "_pore") / "database.csv";
+    if (app->count("--database") > 0 && !fs::exists(db))
+      return input_error("infer", "--database: " + db.string() +
+                                      " is not allowed; allowed: an existing database.csv of "
+                                      "capsule sweep");
     std::shared_ptr<DatabaseModel> database;
     if (pore_ == "square" || fs::exists(db)) {
       try {

@@ -249,6 +249,10 @@ std::string label(const nlohmann::json& summary) {
 
 }  // namespace
 
+double json_number(const nlohmann::json& j, const char* key) {
+  return j.is_object() && j.contains(key) && j[key].is_number() ? j[key].get<double>() : kNaN;
+}
+
 nlohmann::json read_json(const fs::path& p) {
   std::ifstream in(p);
   if (!in) return {};

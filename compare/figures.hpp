@@ -42,6 +42,10 @@ common::Profile read_profile_csv(const std::filesystem::path& profile_csv);
 /// The first n columns of a CSV file with a header line; rows with fewer are skipped.
 std::vector<std::vector<double>> read_csv_columns(const std::filesystem::path& file, std::size_t n);
 
+/// j[key] as a number; NaN when j is not an object, has no such key, or holds null there
+/// (summary.json writes non-finite numbers as null).
+double json_number(const nlohmann::json& j, const char* key);
+
 /// The JSON of a file (summary.json, comparison.json); null when missing or unreadable.
 nlohmann::json read_json(const std::filesystem::path& p);
 

@@ -219,10 +219,13 @@ struct Fit {
   const InferInput& in;
   std::vector<int> used;  // metric indices measured
 
-  std::optional<Eigen::VectorXd> residual(double a, double ca, ForwardModel& m) const {
+  // The weights are those at (wa, wca) when given: a difference quotient must not see the
+  // model error jump where a step crosses a grid line.
+  std::optional<Eigen::VectorXd> residual(double a, double ca, ForwardModel& m,
+                                          std::optional<std::array<double, 2>> w = {}) const {
     const std::optional<MetricVector> f = m.at(a, ca);
     if (!f) return std::nullopt;
-    const MetricVector e = m.model_error(a, ca);
+    const MetricVector e = w ? m.model_error((*w)[0], (*w)[1]) : m.model_error(a, ca);
     Eigen::VectorXd r(used.size());
     for (std::size_t i = 0; i < used.size(); ++i) {
       const int k = used[i];
@@ -267,10 +270,15 @@ InferResult infer(ForwardModel& model, const InferInput& in) {
   auto beside = [](double x, double h, double hi) { return x + h <= hi ? x + h : x - h; };
   auto jacobian = [&](double a0, double ca0, Eigen::MatrixXd& J) {
     J.resize(long(fit.used.size()), 2);
-    const double a2 = beside(a0, ha, d[1]);
-    const double c2 = std::exp(beside(std::log(ca0), hl, std::log(d[3])));
-    const auto r0 = fit.residual(a0, ca0, model);
-    const auto ra = fit.residual(a2, ca0, model), rc = fit.residual(a0, c2, model);
+    const std::array<double, 2> w{a0, ca0};
+    double a2 = beside(a0, ha, d[1]);
+    double c2 = std::exp(beside(std::log(ca0), hl, std::log(d[3])));
+    const auto r0 = fit.residual(a0, ca0, model, w);
+    auto ra = fit.residual(a2, ca0, model, w), rc = fit.residual(a0, c2, model, w);
+    // At the last steady Ca of an a/ell (the database's rows end at different Ca; a solved
+    // model has no steady shape above Ca_max) the other side.
+    if (!ra) a2 = a0 - ha, ra = fit.residual(a2, ca0, model, w);
+    if (!rc) c2 = ca0 * std::exp(-hl), rc = fit.residual(a0, c2, model, w);
     if (!r0 || !ra || !rc) return false;
     J.col(0) = (*ra - *r0) / (a2 - a0);
     J.col(1) = (*rc - *r0) / (std::log(c2) - std::log(ca0));
@@ -359,9 +367,12 @@ InferResult infer(ForwardModel& model, const InferInput& in) {
   }
   // v_O / V of the model and its error, through (a, ln Ca).
   {
-    const double a2 = beside(a, ha, d[1]);
-    const double c2 = std::exp(beside(std::log(ca), hl, std::log(d[3])));
-    const auto f0 = model.at(a, ca), fa = model.at(a2, ca), fc = model.at(a, c2);
+    double a2 = beside(a, ha, d[1]);
+    double c2 = std::exp(beside(std::log(ca), hl, std::log(d[3])));
+    const auto f0 = model.at(a, ca);
+    auto fa = model.at(a2, ca), fc = model.at(a, c2);
+    if (!fa) a2 = a - ha, fa = model.at(a2, ca);  // as in jacobian: the other side
+    if (!fc) c2 = ca * std::exp(-hl), fc = model.at(a, c2);
     if (f0 && fa && fc) {
       // g = ln(v Ca): var(g) = grad^T C grad, with d ln Ca / d ln Ca = 1.
       const Eigen::Vector2d gv(

@@ -27,17 +27,17 @@ namespace {
 
 // The metrics pores.json compares, from a run's summary.json.
 nlohmann::json metrics_of(const nlohmann::json& summary) {
-  const nlohmann::json& m = summary["metrics"];
-  const double length = m.value("length", kNaN), axial = m.value("axial_length", kNaN);
+  const nlohmann::json m = summary.value("metrics", nlohmann::json());
+  const double length = json_number(m, "length"), axial = json_number(m, "axial_length");
   return {{"outcome", summary.value("outcome", "")},
           {"length", length},
           {"axial_length", axial},
           {"parachute_depth", length - axial},
-          {"apparent_size_ratio", m.value("apparent_size_ratio", kNaN)},
-          {"velocity", m.value("velocity", kNaN)},
-          {"extra_pressure_drop", m.value("extra_pressure_drop", kNaN)},
-          {"tau1_max", m.value("tau1_max", kNaN)},
-          {"wall_seconds", summary.value("wall_seconds", kNaN)}};
+          {"apparent_size_ratio", json_number(m, "apparent_size_ratio")},
+          {"velocity", json_number(m, "velocity")},
+          {"extra_pressure_drop", json_number(m, "extra_pressure_drop")},
+          {"tau1_max", json_number(m, "tau1_max")},
+          {"wall_seconds", json_number(summary, "wall_seconds")}};
 }
 
 // The two walls at z = 0 for panel (b): the unit circle, then the square [-1, 1]^2 with the
@@ -100,7 +100,7 @@ int pores_command(const common::Scene& base, const fs::path& out) {
   // Square over circle, as the paper compares them.
   for (const char* k : {"length", "axial_length", "parachute_depth", "velocity",
                         "extra_pressure_drop", "apparent_size_ratio"})
-    j["square_over_circle"][k] = j["square"][k].get<double>() / j["circle"][k].get<double>();
+    j["square_over_circle"][k] = json_number(j["square"], k) / json_number(j["circle"], k);
   common::write_text_atomic(out / "pores.json", j.dump(2) + "\n");
   write_walls(out / "pores_walls.csv", threed::model_options(common::Scene{base}).wall.fine);
   char title[160];
@@ -115,11 +115,11 @@ int pores_command(const common::Scene& base, const fs::path& out) {
       "circle %s, square %s: square / circle L %.4f, L - L_a %.4f, v_O %.4f, dP %.4f; "
       "a_app / a: circle %.4f, square %.4f\n%s\nwrote %s\n",
       j["circle"]["outcome"].get<std::string>().c_str(),
-      j["square"]["outcome"].get<std::string>().c_str(), r["length"].get<double>(),
-      r["parachute_depth"].get<double>(), r["velocity"].get<double>(),
-      r["extra_pressure_drop"].get<double>(),
-      j["circle"]["apparent_size_ratio"].get<double>() / base.size_ratio,
-      j["square"]["apparent_size_ratio"].get<double>() / base.size_ratio,
+      j["square"]["outcome"].get<std::string>().c_str(), json_number(r, "length"),
+      json_number(r, "parachute_depth"), json_number(r, "velocity"),
+      json_number(r, "extra_pressure_drop"),
+      json_number(j["circle"], "apparent_size_ratio") / base.size_ratio,
+      json_number(j["square"], "apparent_size_ratio") / base.size_ratio,
       drawn ? "figure: pores.{png,pdf}" : "figure: not drawn (see above)", out.string().c_str());
   return 0;
 }

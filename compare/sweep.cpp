@@ -12,6 +12,7 @@
 //   status.csv          one row per case folder: finished, queued or running, failed
 //   README.md           how the database was made
 
+#include <unistd.h>
 #include <algorithm>
 #include <array>
 #include <chrono>
@@ -124,8 +125,7 @@ std::vector<Case> known_cases(const common::Scene& base, const fs::path& out,
 }
 
 double metric(const nlohmann::json& s, const char* name) {
-  const auto& m = s.contains("metrics") ? s["metrics"] : nlohmann::json::object();
-  return m.contains(name) && m[name].is_number() ? m[name].get<double>() : NAN;
+  return json_number(s.is_object() ? s.value("metrics", nlohmann::json()) : nlohmann::json(), name);
 }
 
 // A CSV field: numbers exactly (so that two collections of the same runs compare equal),
@@ -150,7 +150,7 @@ std::map<CaseState, int> collect(const std::vector<Case>& cases, const fs::path&
     const std::string outcome = s.is_null() ? "" : s.value("outcome", "");
     st << c.dir.filename().string() << ',' << exact_number(c.ratio) << ',' << exact_number(c.ca)
        << ',' << state_name(state) << ',' << outcome << ','
-       << (s.is_null() ? "" : field(s.value("wall_seconds", kNaN))) << '\n';
+       << (s.is_null() ? "" : field(json_number(s, "wall_seconds"))) << '\n';
     if (state != CaseState::Finished) continue;
     const double length = metric(s, "length"), axial = metric(s, "axial_length");
     const auto& mesh = s.contains("mesh") ? s["mesh"] : nlohmann::json::object();
@@ -160,11 +160,11 @@ std::map<CaseState, int> collect(const std::vector<Case>& cases, const fs::path&
        << field(metric(s, "velocity")) << ',' << field(metric(s, "extra_pressure_drop")) << ','
        << field(metric(s, "tau1_max")) << ',' << field(metric(s, "tau2_min")) << ','
        << field(metric(s, "area")) << ',' << field(metric(s, "volume")) << ','
-       << field(s.value("time", kNaN)) << ',' << s.value("steady_criterion", "") << ','
-       << field(s.value("steady_residual", kNaN)) << ',' << s.value("pore", "") << ','
+       << field(json_number(s, "time")) << ',' << s.value("steady_criterion", "") << ','
+       << field(json_number(s, "steady_residual")) << ',' << s.value("pore", "") << ','
        << s.value("model", "") << ',' << s.value("membrane", "") << ',' << s.value("law", "") << ','
        << field(folder_scene(c.dir) ? folder_scene(c.dir)->skalak_c : kNaN) << ','
-       << s.value("mesh_level", 0) << ',' << field(mesh.value("wall_element_size", kNaN)) << ','
+       << s.value("mesh_level", 0) << ',' << field(json_number(mesh, "wall_element_size")) << ','
        << (s.contains("steady_solve") ? 1 : 0) << ',' << s.value("version", "") << '\n';
   }
   db.close(), st.close();
@@ -225,9 +225,11 @@ int write_slurm(const std::string& program, const std::vector<Case>& todo, const
                 int cpus, const std::string& options, bool submit) {
   const fs::path dir = out / "slurm";
   fs::create_directories(dir);
-  const std::string stamp = std::to_string(std::chrono::duration_cast<std::chrono::seconds>(
-                                               std::chrono::system_clock::now().time_since_epoch())
-                                               .count());
+  const std::string stamp =
+      std::to_string(std::chrono::duration_cast<std::chrono::seconds>(
+                         std::chrono::system_clock::now().time_since_epoch())
+                         .count()) +
+      "_" + std::to_string(::getpid());  // two calls in one second write different files
   const fs::path list = fs::absolute(dir / ("cases_" + stamp + ".txt"));
   const fs::path script = fs::absolute(dir / ("array_" + stamp + ".sbatch"));
   {
@@ -238,13 +240,13 @@ int write_slurm(const std::string& program, const std::vector<Case>& todo, const
       << "#SBATCH --job-name=capsule-sweep\n"
       << "#SBATCH --array=0-" << todo.size() - 1 << "\n"
       << "#SBATCH --cpus-per-task=" << cpus << "\n"
-      << "#SBATCH --output=" << fs::absolute(dir).string() << "/%A_%a.log\n"
+      << "#SBATCH --output=\"" << fs::absolute(dir).string() << "/%A_%a.log\"\n"
       << "# Written by capsule sweep --slurm: task K runs the case on line K + 1 of\n"
       << "# " << list.string() << " into its folder, as `capsule sweep --jobs` would.\n"
       << "set -euo pipefail\n"
-      << "case=$(sed -n \"$((SLURM_ARRAY_TASK_ID + 1))p\" '" << list.string() << "')\n"
-      << "exec '" << program << "' sweep --run-case '" << fs::absolute(out / "cases").string()
-      << "'/\"$case\"\n";
+      << "case=$(sed -n \"$((SLURM_ARRAY_TASK_ID + 1))p\" " << shell_quoted(list.string()) << ")\n"
+      << "exec " << shell_quoted(program) << " sweep --run-case "
+      << shell_quoted(fs::absolute(out / "cases").string()) << "/\"$case\"\n";
   }
   std::printf("wrote %s (%zu cases) and %s\n", script.string().c_str(), todo.size(),
               list.string().c_str());
@@ -254,7 +256,7 @@ int write_slurm(const std::string& program, const std::vector<Case>& todo, const
     return 0;
   }
   const std::optional<std::string> job =
-      command_output("sbatch --parsable " + options + " '" + script.string() + "'");
+      command_output("sbatch --parsable " + options + " " + shell_quoted(script.string()));
   if (!job || job->empty() || job->find_first_not_of("0123456789;") != std::string::npos) {
     std::fprintf(stderr,
                  "capsule sweep: internal error: sbatch failed (run `sbatch %s` to see "

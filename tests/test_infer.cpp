@@ -19,13 +19,15 @@ namespace {
 using Metrics = std::function<MetricVector(double a, double ca)>;
 
 // A database.csv of capsule sweep's columns over a/ell 0.7 ... 1.2, Ca 0.005 ... 0.1.
-fs::path write_database(const std::string& name, const Metrics& f) {
+fs::path write_database(const std::string& name, const Metrics& f,
+                        const std::function<bool(double, double)>& steady = {}) {
   const fs::path p = fs::temp_directory_path() / (name + std::to_string(::getpid()) + ".csv");
   std::ofstream out(p);
   out << "size_ratio,ca,outcome,steady,length,axial_length,apparent_size_ratio,velocity\n";
   for (int i = 0; i <= 10; ++i)
     for (double ca : {0.005, 0.01, 0.02, 0.03, 0.04, 0.05, 0.06, 0.08, 0.1}) {
       const double a = 0.7 + 0.05 * i;
+      if (steady && !steady(a, ca)) continue;
       const MetricVector m = f(a, ca);
       out << a << ',' << ca << ",steady,1," << m[kLength] << ',' << m[kAxialLength] << ','
           << m[kApparentSize] << ',' << m[kVelocityRatio] << '\n';
@@ -120,4 +122,15 @@ TEST(Infer, InterpolationErrorOfAKinkedMetricIsNotZero) {
     return MetricVector{1 + a + 5 * std::max(0.0, ca - 0.035), a, 1 + a, 1.1};
   }));
   EXPECT_GT(kinked.interpolation_error()[kLength], 1e-3);
+}
+
+TEST(Infer, AnswerOnTheLastSteadyCaOfItsRows) {
+  // Rows from a/ell = 1.0 on end at Ca 0.06 (no steady shape above Ca_max): an answer there
+  // has no point beyond it, and the derivatives must be taken on the other side.
+  DatabaseModel db(write_database("infer_db_edge", charted,
+                                  [](double a, double ca) { return a < 0.99 || ca <= 0.06; }));
+  const InferResult r = infer(db, measured(charted(1.05, 0.06), 0.01, 0.005));
+  ASSERT_EQ(r.status, "ok") << r.message;
+  EXPECT_NEAR(r.a, 1.05, 2e-3);
+  EXPECT_NEAR(r.ca, 0.06, 0.02 * 0.06);
 }
