@@ -379,9 +379,11 @@ InferResult infer(ForwardModel& model, const InferInput& in) {
           (std::log((*fa)[kVelocityRatio]) - std::log((*f0)[kVelocityRatio])) / (a2 - a),
           (std::log((*fc)[kVelocityRatio]) - std::log((*f0)[kVelocityRatio])) /
               (std::log(c2) - std::log(ca)));
-      res.velocity_ratio_error = res.velocity_ratio * std::sqrt(gv.dot(C * gv));
+      // Plus the model's own error of v_O / V there (the database's interpolation error).
+      const double ev = model.model_error(a, ca)[kVelocityRatio] / res.velocity_ratio;
+      res.velocity_ratio_error = res.velocity_ratio * std::sqrt(gv.dot(C * gv) + ev * ev);
       const Eigen::Vector2d gs = gv + Eigen::Vector2d(0.0, 1.0);
-      const double rel_model = std::sqrt(gs.dot(C * gs));
+      const double rel_model = std::sqrt(gs.dot(C * gs) + ev * ev);
       // G_s = mu V / Ca, V measured or v_O / (v_O / V) of the model (eqs. 4.4-4.5).
       if (in.viscosity.given() && (in.velocity.given() || in.mean_velocity.given())) {
         const double mu = in.viscosity.value;
