@@ -61,61 +61,7 @@ class InferCommand final : public Subcommand {
     if (pore_ != "circle" && pore_ != "square")
       return input_error("infer", "--pore: " + pore_ + " is not allowed; allowed: circle, square");
     InferInput in;
-    Measured* slots[] = {&in.metric[kLength],
-                         &in.metric[kApparentSize],
-                         &in.metric[kAxialLength],
-                         &in.metric[kVelocityRatio],
-                         &in.velocity,
-                         &in.viscosity,
-                         &in.mean_velocity};
-    for (std::size_t i = 0; i < q_.size(); ++i) {
-      const Quantity& q = q_[i];
-      const std::string flag = q.flag;
-      if (app->count(flag) > 0) {
-        const auto v = common::parse_double(q.value);
-        if (!v || *v <= q.lo || *v >= q.hi)
-          return input_error("infer", flag + ": " + q.value +
-                                          " is not allowed; allowed: a number in (" +
-                                          exact_number(q.lo) + ", " + exact_number(q.hi) + ")");
-        slots[i]->value = *v;
-      }
-      if (app->count(flag + "-error") > 0) {
-        const auto e = common::parse_double(q.error);
-        if (app->count(flag) == 0)
-          return input_error("infer", flag + "-error: given without " + flag +
-                                          " is not allowed; allowed: with " + flag);
-        if (!e || *e < 0.0 || *e >= slots[i]->value)
-          return input_error("infer", flag + "-error: " + q.error +
-                                          " is not allowed; allowed: a number in [0, " + q.value +
-                                          ")");
-        slots[i]->error = *e;
-      }
-    }
-    if (!in.metric[kLength].given() || !in.metric[kApparentSize].given())
-      return input_error("infer",
-                         std::string(in.metric[kLength].given() ? "--apparent-size" : "--length") +
-                             ": none is not allowed; allowed: a measured value (L / ell and "
-                             "a_app / ell are both needed)");
-    if (in.mean_velocity.given() && in.metric[kVelocityRatio].given())
-      return input_error("infer",
-                         "--velocity-ratio: given with --mean-velocity is not allowed; "
-                         "allowed: one of them (the ratio is v_O / V)");
-    if (in.mean_velocity.given() && !in.velocity.given())
-      return input_error("infer",
-                         "--mean-velocity: without --velocity is not allowed; allowed: "
-                         "with --velocity (v_O / V is the measured ratio)");
-    if ((in.velocity.given() || in.mean_velocity.given()) != in.viscosity.given())
-      return input_error("infer",
-                         std::string(in.viscosity.given() ? "--viscosity" : "--velocity") +
-                             ": alone is not allowed; allowed: --velocity with --viscosity "
-                             "(G_s = mu v_O / ((v_O / V) Ca))");
-    if (in.mean_velocity.given()) {
-      // The measured v_O / V is one more constraint on (a/ell, Ca).
-      Measured& r = in.metric[kVelocityRatio];
-      r.value = in.velocity.value / in.mean_velocity.value;
-      r.error = r.value * std::hypot(in.velocity.error / in.velocity.value,
-                                     in.mean_velocity.error / in.mean_velocity.value);
-    }
+    if (const int rc = read_measurements(in)) return rc;
     const auto level = common::parse_int(mesh_);
     if (!level || *level < 1 || *level > 5)
       return input_error("infer",
@@ -154,6 +100,66 @@ class InferCommand final : public Subcommand {
   }
 
  private:
+  // The measured values and errors of the options into in, with their combinations
+  // checked; 0, or the exit status of the refusal.
+  int read_measurements(InferInput& in) const {
+    auto fail = [](const std::string& m) { return input_error("infer", m); };
+    Measured* slots[] = {&in.metric[kLength],
+                         &in.metric[kApparentSize],
+                         &in.metric[kAxialLength],
+                         &in.metric[kVelocityRatio],
+                         &in.velocity,
+                         &in.viscosity,
+                         &in.mean_velocity};
+    for (std::size_t i = 0; i < q_.size(); ++i) {
+      const Quantity& q = q_[i];
+      const std::string flag = q.flag;
+      if (app->count(flag) > 0) {
+        const auto v = common::parse_double(q.value);
+        if (!v || *v <= q.lo || *v >= q.hi)
+          return fail(flag + ": " + q.value + " is not allowed; allowed: a number in (" +
+                      exact_number(q.lo) + ", " + exact_number(q.hi) + ")");
+        slots[i]->value = *v;
+      }
+      if (app->count(flag + "-error") > 0) {
+        const auto e = common::parse_double(q.error);
+        if (app->count(flag) == 0)
+          return fail(flag + "-error: given without " + flag + " is not allowed; allowed: with " +
+                      flag);
+        if (!e || *e < 0.0 || *e >= slots[i]->value)
+          return fail(flag + "-error: " + q.error + " is not allowed; allowed: a number in [0, " +
+                      q.value + ")");
+        slots[i]->error = *e;
+      }
+    }
+    if (!in.metric[kLength].given() || !in.metric[kApparentSize].given())
+      return input_error("infer",
+                         std::string(in.metric[kLength].given() ? "--apparent-size" : "--length") +
+                             ": none is not allowed; allowed: a measured value (L / ell and "
+                             "a_app / ell are both needed)");
+    if (in.mean_velocity.given() && in.metric[kVelocityRatio].given())
+      return input_error("infer",
+                         "--velocity-ratio: given with --mean-velocity is not allowed; "
+                         "allowed: one of them (the ratio is v_O / V)");
+    if (in.mean_velocity.given() && !in.velocity.given())
+      return input_error("infer",
+                         "--mean-velocity: without --velocity is not allowed; allowed: "
+                         "with --velocity (v_O / V is the measured ratio)");
+    if ((in.velocity.given() || in.mean_velocity.given()) != in.viscosity.given())
+      return input_error("infer",
+                         std::string(in.viscosity.given() ? "--viscosity" : "--velocity") +
+                             ": alone is not allowed; allowed: --velocity with --viscosity "
+                             "(G_s = mu v_O / ((v_O / V) Ca))");
+    if (in.mean_velocity.given()) {
+      // The measured v_O / V is one more constraint on (a/ell, Ca).
+      Measured& r = in.metric[kVelocityRatio];
+      r.value = in.velocity.value / in.mean_velocity.value;
+      r.error = r.value * std::hypot(in.velocity.error / in.velocity.value,
+                                     in.mean_velocity.error / in.mean_velocity.value);
+    }
+    return 0;
+  }
+
   void print(const InferResult& r, const InferInput& in) const {
     if (json_) {
       nlohmann::json j = {{"status", r.status},

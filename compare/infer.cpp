@@ -214,10 +214,22 @@ std::vector<std::array<double, 2>> AxisymModel::search_points() const {
 namespace {
 
 // The weighted residuals of the given metrics at (a, Ca), or nullopt outside the model.
+// Steps of the difference quotients, in a/ell and ln Ca.
+constexpr double kStepA = 2e-3, kStepLnCa = 2e-3;
+
+double beside(double x, double h, double hi) {
+  return x + h <= hi ? x + h : x - h;
+}
+
+double rms(const Eigen::VectorXd& r) {
+  return std::sqrt(r.squaredNorm() / double(r.size()));
+}
+
 struct Fit {
   ForwardModel& model;
   const InferInput& in;
-  std::vector<int> used;  // metric indices measured
+  std::vector<int> used;    // metric indices measured
+  std::array<double, 4> d;  // the model's domain
 
   // The weights are those at (wa, wca) when given: a difference quotient must not see the
   // model error jump where a step crosses a grid line.
@@ -236,10 +248,113 @@ struct Fit {
     }
     return r;
   }
+
+  // Forward differences (each evaluation of a solved model costs seconds; the point itself
+  // is cached) of steps kStepA, kStepLnCa, on the other side at the domain's upper edge or
+  // where the forward point has no steady shape.
+  bool jacobian(double a0, double ca0, Eigen::MatrixXd& J) const {
+    J.resize(long(used.size()), 2);
+    const std::array<double, 2> w{a0, ca0};
+    double a2 = beside(a0, kStepA, d[1]);
+    double c2 = std::exp(beside(std::log(ca0), kStepLnCa, std::log(d[3])));
+    const auto r0 = residual(a0, ca0, model, w);
+    auto ra = residual(a2, ca0, model, w), rc = residual(a0, c2, model, w);
+    // At the last steady Ca of an a/ell (the database's rows end at different Ca; a solved
+    // model has no steady shape above Ca_max) the other side.
+    if (!ra) a2 = a0 - kStepA, ra = residual(a2, ca0, model, w);
+    if (!rc) c2 = ca0 * std::exp(-kStepLnCa), rc = residual(a0, c2, model, w);
+    if (!r0 || !ra || !rc) return false;
+    J.col(0) = (*ra - *r0) / (a2 - a0);
+    J.col(1) = (*rc - *r0) / (std::log(c2) - std::log(ca0));
+    return true;
+  }
+
+  // The best point of the first search (the database's, for a solved model with one) into
+  // (a, ca); its squared residual, infinite when the model answered nowhere.
+  double search(double& a, double& ca) const {
+    double best = INFINITY;
+    for (const auto& p : model.search_points()) {
+      const auto r = residual(p[0], p[1], model.search_model());
+      if (r && r->squaredNorm() < best) best = r->squaredNorm(), a = p[0], ca = p[1];
+    }
+    return best;
+  }
+
+  // Levenberg-Marquardt in (a, ln Ca) from (a, ca), whose residual is r; all three updated.
+  void levenberg_marquardt(double& a, double& ca, Eigen::VectorXd& r) const {
+    Eigen::MatrixXd J;
+    double lambda = 1e-3;
+    for (int it = 0; it < 40; ++it) {
+      if (!jacobian(a, ca, J)) break;
+      Eigen::Matrix2d A = J.transpose() * J;
+      const Eigen::Vector2d g = J.transpose() * r;
+      bool moved = false;
+      for (int tries = 0; tries < 8 && !moved; ++tries) {
+        Eigen::Matrix2d Ad = A;
+        Ad.diagonal() *= 1.0 + lambda;
+        const Eigen::Vector2d step = -Ad.ldlt().solve(g);
+        const double an = std::clamp(a + step[0], d[0], d[1]);
+        const double cn = std::clamp(std::exp(std::log(ca) + step[1]), d[2], d[3]);
+        const auto rn = residual(an, cn, model);
+        if (rn && rn->squaredNorm() < r.squaredNorm()) {
+          // Converged when the step is below 1e-5 (in a/ell and ln Ca), far inside any error:
+          // each evaluation of a solved model costs a second or more.
+          // Or when the fit is a thousandth of a standard error from the measurements.
+          moved =
+              (std::abs(an - a) > 1e-5 || std::abs(std::log(cn / ca)) > 1e-5) && rms(*rn) > 1e-3;
+          a = an, ca = cn, r = *rn, lambda = std::max(1e-6, lambda / 4);
+          if (!moved) break;
+        } else {
+          lambda *= 8;
+        }
+      }
+      if (!moved) break;
+    }
+  }
 };
 
-double rms(const Eigen::VectorXd& r) {
-  return std::sqrt(r.squaredNorm() / double(r.size()));
+// v_O / V of the model at the answer and its error, through (a, ln Ca) with covariance C,
+// and G_s when the viscosity and a velocity were measured.
+void velocity_and_modulus(ForwardModel& model, const InferInput& in, const std::array<double, 4>& d,
+                          const Eigen::Matrix2d& C, InferResult& res) {
+  const double a = res.a, ca = res.ca;
+  double a2 = beside(a, kStepA, d[1]);
+  double c2 = std::exp(beside(std::log(ca), kStepLnCa, std::log(d[3])));
+  const auto f0 = model.at(a, ca);
+  auto fa = model.at(a2, ca), fc = model.at(a, c2);
+  if (!fa) a2 = a - kStepA, fa = model.at(a2, ca);  // as in jacobian: the other side
+  if (!fc) c2 = ca * std::exp(-kStepLnCa), fc = model.at(a, c2);
+  if (f0 && fa && fc) {
+    // g = ln(v Ca): var(g) = grad^T C grad, with d ln Ca / d ln Ca = 1.
+    const Eigen::Vector2d gv(
+        (std::log((*fa)[kVelocityRatio]) - std::log((*f0)[kVelocityRatio])) / (a2 - a),
+        (std::log((*fc)[kVelocityRatio]) - std::log((*f0)[kVelocityRatio])) /
+            (std::log(c2) - std::log(ca)));
+    // Plus the model's own error of v_O / V there (the database's interpolation error).
+    const double ev = model.model_error(a, ca)[kVelocityRatio] / res.velocity_ratio;
+    res.velocity_ratio_error = res.velocity_ratio * std::sqrt(gv.dot(C * gv) + ev * ev);
+    const Eigen::Vector2d gs = gv + Eigen::Vector2d(0.0, 1.0);
+    const double rel_model = std::sqrt(gs.dot(C * gs) + ev * ev);
+    // G_s = mu V / Ca, V measured or v_O / (v_O / V) of the model (eqs. 4.4-4.5).
+    if (in.viscosity.given() && (in.velocity.given() || in.mean_velocity.given())) {
+      const double mu = in.viscosity.value;
+      const double rel_mu = in.viscosity.error / mu;
+      if (in.mean_velocity.given()) {
+        const double V = in.mean_velocity.value;
+        res.shear_modulus = mu * V / ca;
+        const double rel_ca = res.ca_error / ca;
+        res.shear_modulus_error =
+            res.shear_modulus *
+            std::sqrt(rel_mu * rel_mu + std::pow(in.mean_velocity.error / V, 2) + rel_ca * rel_ca);
+      } else {
+        const double vo = in.velocity.value;
+        res.shear_modulus = mu * vo / (res.velocity_ratio * ca);
+        res.shear_modulus_error =
+            res.shear_modulus * std::sqrt(rel_mu * rel_mu + std::pow(in.velocity.error / vo, 2) +
+                                          rel_model * rel_model);
+      }
+    }
+  }
 }
 
 }  // namespace
@@ -247,43 +362,18 @@ double rms(const Eigen::VectorXd& r) {
 InferResult infer(ForwardModel& model, const InferInput& in) {
   InferResult res;
   res.model = model.name();
-  Fit fit{model, in, {}};
+  const std::array<double, 4> d = model.domain();
+  Fit fit{model, in, {}, d};
   for (int k = 0; k < kInferMetrics; ++k)
     if (in.metric[k].given()) fit.used.push_back(k);
-  const std::array<double, 4> d = model.domain();
 
-  // The best point of the first search (the database's, for a solved model with one).
-  double a = NAN, ca = NAN, best = INFINITY;
-  for (const auto& p : model.search_points()) {
-    const auto r = fit.residual(p[0], p[1], model.search_model());
-    if (r && r->squaredNorm() < best) best = r->squaredNorm(), a = p[0], ca = p[1];
-  }
+  double a = NAN, ca = NAN;
+  const double best = fit.search(a, ca);
   if (!std::isfinite(best)) {
     res.status = "outside_database";
     res.message = "the model gives no steady shape anywhere in its search";
     return res;
   }
-  // Levenberg-Marquardt in (a, ln Ca); derivatives by central differences.
-  // Forward differences (each evaluation of a solved model costs seconds; the point itself
-  // is cached), backward at the domain's upper edge: steps of 2e-3 in a/ell and ln Ca.
-  const double ha = 2e-3, hl = 2e-3;
-  auto beside = [](double x, double h, double hi) { return x + h <= hi ? x + h : x - h; };
-  auto jacobian = [&](double a0, double ca0, Eigen::MatrixXd& J) {
-    J.resize(long(fit.used.size()), 2);
-    const std::array<double, 2> w{a0, ca0};
-    double a2 = beside(a0, ha, d[1]);
-    double c2 = std::exp(beside(std::log(ca0), hl, std::log(d[3])));
-    const auto r0 = fit.residual(a0, ca0, model, w);
-    auto ra = fit.residual(a2, ca0, model, w), rc = fit.residual(a0, c2, model, w);
-    // At the last steady Ca of an a/ell (the database's rows end at different Ca; a solved
-    // model has no steady shape above Ca_max) the other side.
-    if (!ra) a2 = a0 - ha, ra = fit.residual(a2, ca0, model, w);
-    if (!rc) c2 = ca0 * std::exp(-hl), rc = fit.residual(a0, c2, model, w);
-    if (!r0 || !ra || !rc) return false;
-    J.col(0) = (*ra - *r0) / (a2 - a0);
-    J.col(1) = (*rc - *r0) / (std::log(c2) - std::log(ca0));
-    return true;
-  };
   std::optional<Eigen::VectorXd> r0 = fit.residual(a, ca, model);
   if (!r0) {
     res.status = "no_solution";
@@ -291,40 +381,15 @@ InferResult infer(ForwardModel& model, const InferInput& in) {
     return res;
   }
   Eigen::VectorXd r = *r0;
-  Eigen::MatrixXd J;
-  double lambda = 1e-3;
-  for (int it = 0; it < 40; ++it) {
-    if (!jacobian(a, ca, J)) break;
-    Eigen::Matrix2d A = J.transpose() * J;
-    const Eigen::Vector2d g = J.transpose() * r;
-    bool moved = false;
-    for (int tries = 0; tries < 8 && !moved; ++tries) {
-      Eigen::Matrix2d Ad = A;
-      Ad.diagonal() *= 1.0 + lambda;
-      const Eigen::Vector2d step = -Ad.ldlt().solve(g);
-      const double an = std::clamp(a + step[0], d[0], d[1]);
-      const double cn = std::clamp(std::exp(std::log(ca) + step[1]), d[2], d[3]);
-      const auto rn = fit.residual(an, cn, model);
-      if (rn && rn->squaredNorm() < r.squaredNorm()) {
-        // Converged when the step is below 1e-5 (in a/ell and ln Ca), far inside any error:
-        // each evaluation of a solved model costs a second or more.
-        // Or when the fit is a thousandth of a standard error from the measurements.
-        moved = (std::abs(an - a) > 1e-5 || std::abs(std::log(cn / ca)) > 1e-5) && rms(*rn) > 1e-3;
-        a = an, ca = cn, r = *rn, lambda = std::max(1e-6, lambda / 4);
-        if (!moved) break;
-      } else {
-        lambda *= 8;
-      }
-    }
-    if (!moved) break;
-  }
+  fit.levenberg_marquardt(a, ca, r);
   res.a = a, res.ca = ca, res.misfit = rms(r);
   if (const auto f = model.at(a, ca)) res.fitted = *f;
   res.velocity_ratio = res.fitted[kVelocityRatio];
   res.evaluations = model.evaluations();
 
   // Uncertainty: C = (J^T J)^-1 of the weighted residuals, in (a, ln Ca).
-  const bool have_j = jacobian(a, ca, J);
+  Eigen::MatrixXd J;
+  const bool have_j = fit.jacobian(a, ca, J);
   const Eigen::JacobiSVD<Eigen::MatrixXd> svd(J);
   const double smin = have_j ? svd.singularValues().minCoeff() : 0.0;
   Eigen::Matrix2d C = Eigen::Matrix2d::Constant(INFINITY);
@@ -365,47 +430,7 @@ InferResult infer(ForwardModel& model, const InferInput& in) {
     res.message = msg;
     return res;
   }
-  // v_O / V of the model and its error, through (a, ln Ca).
-  {
-    double a2 = beside(a, ha, d[1]);
-    double c2 = std::exp(beside(std::log(ca), hl, std::log(d[3])));
-    const auto f0 = model.at(a, ca);
-    auto fa = model.at(a2, ca), fc = model.at(a, c2);
-    if (!fa) a2 = a - ha, fa = model.at(a2, ca);  // as in jacobian: the other side
-    if (!fc) c2 = ca * std::exp(-hl), fc = model.at(a, c2);
-    if (f0 && fa && fc) {
-      // g = ln(v Ca): var(g) = grad^T C grad, with d ln Ca / d ln Ca = 1.
-      const Eigen::Vector2d gv(
-          (std::log((*fa)[kVelocityRatio]) - std::log((*f0)[kVelocityRatio])) / (a2 - a),
-          (std::log((*fc)[kVelocityRatio]) - std::log((*f0)[kVelocityRatio])) /
-              (std::log(c2) - std::log(ca)));
-      // Plus the model's own error of v_O / V there (the database's interpolation error).
-      const double ev = model.model_error(a, ca)[kVelocityRatio] / res.velocity_ratio;
-      res.velocity_ratio_error = res.velocity_ratio * std::sqrt(gv.dot(C * gv) + ev * ev);
-      const Eigen::Vector2d gs = gv + Eigen::Vector2d(0.0, 1.0);
-      const double rel_model = std::sqrt(gs.dot(C * gs) + ev * ev);
-      // G_s = mu V / Ca, V measured or v_O / (v_O / V) of the model (eqs. 4.4-4.5).
-      if (in.viscosity.given() && (in.velocity.given() || in.mean_velocity.given())) {
-        const double mu = in.viscosity.value;
-        const double rel_mu = in.viscosity.error / mu;
-        if (in.mean_velocity.given()) {
-          const double V = in.mean_velocity.value;
-          res.shear_modulus = mu * V / ca;
-          const double rel_ca = res.ca_error / ca;
-          res.shear_modulus_error =
-              res.shear_modulus *
-              std::sqrt(rel_mu * rel_mu + std::pow(in.mean_velocity.error / V, 2) +
-                        rel_ca * rel_ca);
-        } else {
-          const double vo = in.velocity.value;
-          res.shear_modulus = mu * vo / (res.velocity_ratio * ca);
-          res.shear_modulus_error =
-              res.shear_modulus * std::sqrt(rel_mu * rel_mu + std::pow(in.velocity.error / vo, 2) +
-                                            rel_model * rel_model);
-        }
-      }
-    }
-  }
+  velocity_and_modulus(model, in, d, C, res);
   res.evaluations = model.evaluations();
   res.status = "ok";
   std::snprintf(msg, sizeof msg, "fitted %zu measurement(s) with %.2f standard errors (RMS)",
