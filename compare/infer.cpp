@@ -66,7 +66,9 @@ DatabaseModel::DatabaseModel(const fs::path& file) : file_(file) {
       const std::string& s = f[col[c]];
       return s.empty() ? NAN : std::stod(s);
     };
-    if (num("steady") != 1.0) continue;  // only steady shapes are charted
+    // Only steady shapes are charted, and those whose metrics stood still in mesh-scale
+    // folds (sweep.cpp: stationary); a database without that column charts steady ones.
+    if (num(col.count("stationary") ? "stationary" : "steady") != 1.0) continue;
     MetricVector m;
     for (int k = 0; k < kInferMetrics; ++k) m[k] = num(kColumn[k]);
     if (!std::all_of(m.begin(), m.end(), [](double v) { return std::isfinite(v); })) continue;

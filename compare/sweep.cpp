@@ -72,7 +72,7 @@ bool live_in_slurm(const fs::path& dir) {
   return q && !q->empty();
 }
 
-enum class CaseState { Finished, Live, Failed, NotRun };
+enum class CaseState { Finished, Live, Failed, NotRun, AboveCaMax };
 
 const char* state_name(CaseState s) {
   switch (s) {
@@ -84,15 +84,10 @@ const char* state_name(CaseState s) {
       return "failed_or_interrupted";
     case CaseState::NotRun:
       return "not_run";
+    case CaseState::AboveCaMax:
+      return "above_ca_max";
   }
   return "?";
-}
-
-CaseState case_state(const fs::path& dir) {
-  if (fs::exists(dir / "summary.json")) return CaseState::Finished;
-  if (live_in_slurm(dir)) return CaseState::Live;
-  if (fs::exists(dir / "run.log")) return CaseState::Failed;
-  return CaseState::NotRun;
 }
 
 // The cases of OUT/cases that belong to this sweep's base scene, in (a/ell, Ca) order: the
@@ -101,6 +96,30 @@ struct Case {
   double ratio, ca;
   fs::path dir;
 };
+
+bool no_steady_state(const std::string& outcome) {
+  return outcome == "continuous_elongation" || outcome == "continuous_deformation";
+}
+
+// A case not finished above a Ca at which its a/ell already elongated without end: Ca_max
+// lies below it, so it has no steady shape either and the sweep spends no run on it (the
+// database's rows end at the last steady Ca, issue 12).
+bool above_ca_max(const std::vector<Case>& cases, const Case& c) {
+  for (const Case& o : cases) {
+    if (o.ratio != c.ratio || o.ca >= c.ca) continue;
+    const nlohmann::json s = read_summary(o.dir);
+    if (s.is_object() && no_steady_state(s.value("outcome", ""))) return true;
+  }
+  return false;
+}
+
+CaseState case_state(const std::vector<Case>& cases, const Case& c) {
+  if (fs::exists(c.dir / "summary.json")) return CaseState::Finished;
+  if (live_in_slurm(c.dir)) return CaseState::Live;
+  if (above_ca_max(cases, c)) return CaseState::AboveCaMax;
+  if (fs::exists(c.dir / "run.log")) return CaseState::Failed;
+  return CaseState::NotRun;
+}
 
 std::vector<Case> known_cases(const common::Scene& base, const fs::path& out,
                               const std::vector<double>& ratios, const std::vector<double>& cas) {
@@ -128,6 +147,48 @@ double metric(const nlohmann::json& s, const char* name) {
   return json_number(s.is_object() ? s.value("metrics", nlohmann::json()) : nlohmann::json(), name);
 }
 
+// Metrics held though the shape criterion was never met: a plain membrane folded at the
+// mesh scale (hoop compression, section 5 of the paper) flutters there at 1e-3 V for ever,
+// while L, L_a and v_O stand still to 1e-4 (square pore, a/ell 1.1, Ca 0.05, level 2, t = 8
+// to 40). Such a case is charted like a steady one, with its drift in the CSV.
+constexpr double kDriftWindow = 10.0;  // time units at the end of the run
+constexpr double kStationaryDrift = 1e-3;
+
+// The largest relative range of L, L_a and v_O over the last kDriftWindow of the run's
+// history.csv; NaN when the run is shorter or has no history.
+double metric_drift(const fs::path& dir) {
+  std::ifstream in(dir / "history.csv");
+  std::string line;
+  if (!std::getline(in, line)) return kNaN;
+  std::map<std::string, int> col;
+  {
+    std::stringstream h(line);
+    std::string name;
+    for (int k = 0; std::getline(h, name, ','); ++k) col[name] = k;
+  }
+  const std::array<const char*, 3> names = {"length", "axial_length", "velocity"};
+  if (!col.count("t") ||
+      std::any_of(names.begin(), names.end(), [&](const char* n) { return !col.count(n); }))
+    return kNaN;
+  std::vector<std::array<double, 4>> rows;  // t and the three metrics
+  while (std::getline(in, line)) {
+    std::vector<double> f;
+    std::stringstream l(line);
+    for (std::string item; std::getline(l, item, ',');) f.push_back(std::atof(item.c_str()));
+    if (f.size() < col.size()) continue;
+    rows.push_back({f[col["t"]], f[col[names[0]]], f[col[names[1]]], f[col[names[2]]]});
+  }
+  if (rows.empty() || rows.back()[0] - rows.front()[0] < kDriftWindow) return kNaN;
+  double drift = 0;
+  for (int k = 1; k <= 3; ++k) {
+    double lo = INFINITY, hi = -INFINITY;
+    for (const auto& r : rows)
+      if (r[0] >= rows.back()[0] - kDriftWindow) lo = std::min(lo, r[k]), hi = std::max(hi, r[k]);
+    drift = std::max(drift, (hi - lo) / std::abs(rows.back()[k]));
+  }
+  return drift;
+}
+
 // A CSV field: numbers exactly (so that two collections of the same runs compare equal),
 // empty where a metric is missing (NaN reads back as missing in pandas and gnuplot).
 std::string field(double v) {
@@ -141,10 +202,10 @@ std::map<CaseState, int> collect(const std::vector<Case>& cases, const fs::path&
   db << "size_ratio,ca,outcome,steady,length,axial_length,parachute_depth,apparent_size_ratio,"
         "velocity,extra_pressure_drop,tau1_max,tau2_min,area,volume,time,steady_criterion,"
         "steady_residual,pore,model,membrane,law,skalak_c,mesh_level,wall_element_size,"
-        "steady_solve,version\n";
+        "steady_solve,metric_drift,stationary,version\n";
   st << "folder,size_ratio,ca,state,outcome,wall_seconds\n";
   for (const Case& c : cases) {
-    const CaseState state = case_state(c.dir);
+    const CaseState state = case_state(cases, c);
     ++counts[state];
     const nlohmann::json s = read_summary(c.dir);
     const std::string outcome = s.is_null() ? "" : s.value("outcome", "");
@@ -154,6 +215,9 @@ std::map<CaseState, int> collect(const std::vector<Case>& cases, const fs::path&
     if (state != CaseState::Finished) continue;
     const double length = metric(s, "length"), axial = metric(s, "axial_length");
     const auto& mesh = s.contains("mesh") ? s["mesh"] : nlohmann::json::object();
+    const double drift = metric_drift(c.dir);
+    const bool stationary =
+        outcome == "steady" || (outcome == "time_limit" && drift < kStationaryDrift);
     db << exact_number(c.ratio) << ',' << exact_number(c.ca) << ',' << outcome << ','
        << (outcome == "steady" ? 1 : 0) << ',' << field(length) << ',' << field(axial) << ','
        << field(length - axial) << ',' << field(metric(s, "apparent_size_ratio")) << ','
@@ -165,7 +229,8 @@ std::map<CaseState, int> collect(const std::vector<Case>& cases, const fs::path&
        << s.value("model", "") << ',' << s.value("membrane", "") << ',' << s.value("law", "") << ','
        << field(folder_scene(c.dir) ? folder_scene(c.dir)->skalak_c : kNaN) << ','
        << s.value("mesh_level", 0) << ',' << field(json_number(mesh, "wall_element_size")) << ','
-       << (s.contains("steady_solve") ? 1 : 0) << ',' << s.value("version", "") << '\n';
+       << (s.contains("steady_solve") ? 1 : 0) << ',' << field(drift) << ',' << (stationary ? 1 : 0)
+       << ',' << s.value("version", "") << '\n';
   }
   db.close(), st.close();
   fs::rename(out / "database.csv.tmp", out / "database.csv");
@@ -210,15 +275,23 @@ void write_readme(const fs::path& out, const common::Scene& base, const std::vec
     << "Collected on " << today() << " by capsule " << CAPSULE_VERSION << " from " << cases.size()
     << " case folders in `cases/` (" << count(CaseState::Finished) << " finished, "
     << count(CaseState::Live) << " queued or running, " << count(CaseState::Failed)
-    << " failed or interrupted, " << count(CaseState::NotRun) << " not run).\n\n"
+    << " failed or interrupted, " << count(CaseState::NotRun) << " not run, "
+    << count(CaseState::AboveCaMax) << " above Ca_max).\n\n"
     << "Last grid asked for:\n\n    " << command_line(base, ratios, cas) << "\n\n"
     << "Every case is a `capsule run` folder (`cases/a<a/ell>_ca<Ca>/`, its `case.toml`\n"
     << "reproduces it). `database.csv` has one row per finished case, sorted by a/ell then Ca:\n"
     << "lengths in ell, velocity v_O / V, extra_pressure_drop in mu V / ell, tensions in G_s,\n"
     << "parachute_depth = length - axial_length, apparent_size_ratio = a_app / ell (the yz\n"
     << "profile revolved about the axis, the paper's section 4.3), steady = 1 when the\n"
-    << "outcome is steady (by `steady_criterion` to `steady_residual`); an empty field is a\n"
-    << "metric the run did not give. `status.csv` lists every case folder and its state.\n";
+    << "outcome is steady (by `steady_criterion` to `steady_residual`); metric_drift = the\n"
+    << "largest relative range of length, axial_length and velocity over the last "
+    << exact_number(kDriftWindow) << " time\n"
+    << "units; stationary = 1 when steady, or when the run reached its time limit with\n"
+    << "metric_drift below " << exact_number(kStationaryDrift)
+    << " (a plain membrane folded at the mesh scale: the shape flutters\n"
+    << "in the folds, the metrics stand still); `capsule infer` charts the stationary rows.\n"
+    << "An empty field is a metric the run did not give. `status.csv` lists every case folder\n"
+    << "and its state; above_ca_max: not run, a lower Ca of its a/ell elongated without end.\n";
 }
 
 int write_slurm(const std::string& program, const std::vector<Case>& todo, const fs::path& out,
@@ -281,10 +354,12 @@ void report(const common::Scene& base, const fs::path& out, const std::vector<do
   write_readme(out, base, cases, counts, ratios, cas);
   auto count = [&](CaseState s) { return counts.count(s) ? counts.at(s) : 0; };
   std::printf(
-      "%d finished, %d queued or running, %d failed or interrupted, %d not run\n"
+      "%d finished, %d queued or running, %d failed or interrupted, %d not run, %d above "
+      "Ca_max\n"
       "wrote %s\n",
       count(CaseState::Finished), count(CaseState::Live), count(CaseState::Failed),
-      count(CaseState::NotRun), (out / "database.csv").string().c_str());
+      count(CaseState::NotRun), count(CaseState::AboveCaMax),
+      (out / "database.csv").string().c_str());
 }
 
 }  // namespace
@@ -316,8 +391,9 @@ int sweep_command(const std::string& program, const SweepOptions& o, const fs::p
   std::vector<Case> todo;
   if (!o.collect_only)
     for (const Case& c : cases) {
-      const CaseState st = case_state(c.dir);
-      if (st == CaseState::Finished || st == CaseState::Live) continue;
+      const CaseState st = case_state(cases, c);
+      if (st == CaseState::Finished || st == CaseState::Live || st == CaseState::AboveCaMax)
+        continue;
       // The input of a case is written before it is queued, so a Slurm task finds it.
       fs::create_directories(c.dir);
       std::ofstream(c.dir / "input.toml")
@@ -335,7 +411,9 @@ int sweep_command(const std::string& program, const SweepOptions& o, const fs::p
     for (const Case& c : todo) {
       char label[96];
       std::snprintf(label, sizeof label, "sweep: a/ell = %g, Ca = %g", c.ratio, c.ca);
-      jobs.push_back([&program, c, base, label = std::string(label)] {
+      jobs.push_back([&program, &cases, c, base, label = std::string(label)] {
+        // Asked again as the case starts: a lower Ca of its row may have elongated meanwhile.
+        if (above_ca_max(cases, c)) return true;
         return run_case(program, {case_scene(base, c.ratio, c.ca), c.dir, label}, base.quiet);
       });
     }
@@ -362,6 +440,24 @@ int sweep_collect(const fs::path& out) {
 }
 
 int sweep_task(const std::string& program, const fs::path& dir) {
+  // Tasks of one array run side by side, so each asks, as it starts, whether a lower Ca of
+  // its a/ell has elongated already (as a --jobs run does).
+  const fs::path out = dir.parent_path().parent_path();
+  const nlohmann::json j = read_json(out / "sweep.json");
+  const std::optional<common::Scene> base = j.is_object() && j.contains("scene")
+                                                ? common::scene_from_json(j["scene"].dump())
+                                                : std::nullopt;
+  RawScene raw;
+  std::set<std::string> keys;
+  common::Scene s;
+  if (base && !read_case_file(dir / "input.toml", raw, keys) && !to_scene(raw, s)) {
+    const std::vector<Case> cases = known_cases(*base, out, {}, {});
+    if (above_ca_max(cases, {s.size_ratio, s.ca, dir})) {
+      std::printf("%s: not run, a lower Ca of a/ell = %g elongated without end\n",
+                  dir.string().c_str(), s.size_ratio);
+      return 0;
+    }
+  }
   return run_case_folder(program, dir);
 }
 

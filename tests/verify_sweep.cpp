@@ -6,6 +6,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -54,5 +55,59 @@ TEST(Sweep, RerunRunsOnlyMissingCasesAndAWiderGridAddsRows) {
   // Another scene in the same folder is refused (exit 2) and changes nothing.
   EXPECT_EQ(capsule(base + " --size-ratios 0.9 --ca 0.02 --membrane tension-field"), 2);
   EXPECT_EQ(lines_of(out / "database.csv"), wider);
+  fs::remove_all(out);
+}
+
+// A row ends at its first Ca without a steady shape: the axisymmetric capsule of a/ell 1.1
+// has Ca_max near 0.065 (data/circle_pore), so Ca 0.1 deforms without end and 0.15 is not
+// run (its folder has no run.log); a case folder whose history stood still is flagged.
+TEST(Sweep, RowStopsAboveItsFirstCaWithoutSteadyShape) {
+  const fs::path out =
+      fs::temp_directory_path() / ("capsule_sweep_row_" + std::to_string(::getpid()));
+  fs::remove_all(out);
+  ASSERT_EQ(capsule("sweep --quiet --pore circle --mesh 2 --jobs 1 --size-ratios 1.1 --ca "
+                    "0.05,0.1,0.15 --out " +
+                    out.string()),
+            0);
+  const std::vector<std::string> status = lines_of(out / "status.csv");
+  ASSERT_EQ(status.size(), 4u);
+  EXPECT_EQ(status[1].rfind("a1.1_ca0.05,1.1,0.05,finished,steady,", 0), 0u) << status[1];
+  EXPECT_NE(status[2].find(",finished,continuous_"), std::string::npos) << status[2];
+  EXPECT_EQ(status[3].rfind("a1.1_ca0.15,1.1,0.15,above_ca_max,", 0), 0u) << status[3];
+  EXPECT_FALSE(fs::exists(out / "cases" / "a1.1_ca0.15" / "run.log"));
+  const std::vector<std::string> db = lines_of(out / "database.csv");
+  ASSERT_EQ(db.size(), 3u);
+  // The header ends with the drift, the stationary flag and the version; the steady row is
+  // stationary, the deforming one is not.
+  EXPECT_NE(db[0].find(",metric_drift,stationary,version"), std::string::npos) << db[0];
+  auto stationary = [](const std::string& row) {
+    const std::size_t v = row.rfind(',');
+    return row.substr(row.rfind(',', v - 1) + 1, v - row.rfind(',', v - 1) - 1);
+  };
+  EXPECT_EQ(stationary(db[1]), "1");
+  EXPECT_EQ(stationary(db[2]), "0");
+
+  // A run that met its time limit with L, L_a and v_O still to 1e-4 over its last 10 time
+  // units (folds fluttering) is stationary; with a drift of 2e-3 it is not.
+  const fs::path steady = out / "cases" / "a1.1_ca0.05";
+  std::string summary;
+  {
+    std::ifstream in(steady / "summary.json");
+    summary.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  const std::size_t at = summary.find("\"steady\"", summary.find("\"outcome\""));
+  ASSERT_NE(at, std::string::npos);
+  std::ofstream(steady / "summary.json") << summary.replace(at, 8, "\"time_limit\"");
+  for (const double drift : {1e-4, 2e-3}) {
+    {
+      std::ofstream h(steady / "history.csv");
+      h << "t,length,axial_length,velocity\n";
+      for (int k = 0; k <= 30; ++k)
+        h << 0.5 * k << ',' << 2.0 * (1 + drift * (k % 2)) << ",1.9," << 1.2 << '\n';
+    }
+    ASSERT_EQ(capsule("sweep --collect --quiet --out " + out.string()), 0);
+    EXPECT_EQ(stationary(lines_of(out / "database.csv")[1]), drift < 1e-3 ? "1" : "0")
+        << "drift " << drift;
+  }
   fs::remove_all(out);
 }
