@@ -2,7 +2,7 @@
 add_library(capsule_compare STATIC bench.cpp camax.cpp camax_table.cpp chart.cpp
   compare.cpp figures.cpp gnuplot.cpp jobs.cpp study.cpp case_file.cpp cli.cpp cli_run.cpp
   cli_camax.cpp cli_compare.cpp cli_study.cpp cli_tools.cpp run_checks.cpp first_guess.cpp
-  study_convergence.cpp case_runs.cpp sweep.cpp cli_sweep.cpp infer.cpp cli_infer.cpp pores.cpp)
+  study_convergence.cpp case_runs.cpp sweep.cpp cli_sweep.cpp infer.cpp cli_infer.cpp pores.cpp database.cpp databases.cpp)
 target_include_directories(capsule_compare PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(capsule_compare PUBLIC capsule_axisym capsule_threed capsule_common
   nlohmann_json::nlohmann_json CLI11::CLI11 PRIVATE OpenMP::OpenMP_CXX tomlplusplus::tomlplusplus)

@@ -1,10 +1,12 @@
 // capsule compare: both models on one circular-pore scene (comparison.json, figures 5-6),
-// a chart of both over a Ca list (--chart), or the Ca_max table (--camax).
+// a chart of both over a Ca list (--chart), the Ca_max table (--camax), the 3D model in both
+// pores (--pores), or two sweep databases, square and circle (--databases).
 //
 // Sample runs:
 //   capsule compare --out runs/reference
 //   capsule compare --chart --size-ratio 0.9 --ca 0.01,0.02,0.03 --jobs 2 --out runs/chart
 //   capsule compare --camax --size-ratios 0.8,0.9 --levels 1,2 --out runs/camax-table
+//   capsule compare --databases data/square_pore,data/circle_pore --size-ratio 0.9
 
 #include <algorithm>
 
@@ -34,6 +36,11 @@ class CompareCommand final : public Subcommand {
                     "circle,square: the 3D model in both pores at the same a/ell and Ca (the "
                     "paper's figures 7-10): pores.json and pores.{png,pdf}")
         ->type_name("LIST");
+    app->add_option("--databases", databases_,
+                    "SQUARE,CIRCLE: two sweep databases (database.csv or its folder): the "
+                    "paper's figures 11 (at --size-ratio) and 12 and its statements of "
+                    "sections 4.1-4.3 against our numbers")
+        ->type_name("LIST");
     app->add_flag("--camax", camax_,
                   "Ca_max of both models over --size-ratios (axisym level 3, 3D at each of "
                   "--levels): camax.csv and camax.{png,pdf}; resumes from OUT");
@@ -57,6 +64,13 @@ class CompareCommand final : public Subcommand {
       return input_error("compare",
                          "--pores: given with --chart or --camax is not allowed; "
                          "allowed: one of --pores, --chart, --camax");
+    const int modes = int(camax_) + int(chart_) + int(app->count("--pores") > 0) +
+                      int(app->count("--databases") > 0);
+    if (modes > 1)
+      return input_error("compare",
+                         "--databases: given with --pores, --chart or --camax is not allowed; "
+                         "allowed: one of --databases, --pores, --chart, --camax");
+    if (app->count("--databases") > 0) return databases();
     if (app->count("--pores") > 0) return pores();
     if (camax_) return camax_table();
     if (chart_) return chart();
@@ -133,6 +147,33 @@ class CompareCommand final : public Subcommand {
     return pores_command(s, out);
   }
 
+  int databases() {
+    if (const std::string e = unused_option(
+            *app, {"--databases", "--size-ratio", "--out", "--quiet"}, "compare --databases");
+        !e.empty())
+      return input_error("compare", e);
+    const auto items = strict_list(databases_);
+    if (!items || items->size() != 2)
+      return input_error("compare", "--databases: " + databases_ +
+                                        " is not allowed; allowed: two database files or "
+                                        "folders, square then circle");
+    std::vector<fs::path> files;
+    for (const std::string& item : *items) {
+      const fs::path p = fs::is_directory(item) ? fs::path(item) / "database.csv" : fs::path(item);
+      if (!fs::is_regular_file(p))
+        return input_error("compare", "--databases: " + item +
+                                          " is not allowed; allowed: a database.csv or a "
+                                          "folder holding one");
+      files.push_back(p);
+    }
+    common::Scene s;
+    if (const auto err = to_scene(raw_, s)) return input_error("compare", err->message());
+    fs::path out;
+    if (const std::string e = choose_out(*app, s.out, default_out("databases", s), out); !e.empty())
+      return input_error("compare", e);
+    return databases_command(files[0], files[1], s.size_ratio, out);
+  }
+
   int chart() {
     // Each case runs one thread (--jobs of them at once).
     if (const std::string e =
@@ -164,7 +205,7 @@ class CompareCommand final : public Subcommand {
   std::string program_;
   RawScene raw_;
   bool chart_ = false, camax_ = false;
-  std::string pores_;
+  std::string pores_, databases_;
   std::string jobs_ = "2", ratios_ = "0.8,0.9,1.0,1.1", levels_ = "1,2", tol_ = "0.05";
 };
 

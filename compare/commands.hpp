@@ -55,6 +55,12 @@ int compare_command(const common::Scene& base, const std::filesystem::path& out)
 /// circle/, square/, pores.json and pores.{png,pdf} into out.
 int pores_command(const common::Scene& base, const std::filesystem::path& out);
 
+/// compare --databases: figures 11 and 12 and the statements of sections 4.1-4.3 from a
+/// square-pore and a circular-pore database.csv of capsule sweep, at a/ell = a for fig. 11.
+int databases_command(const std::filesystem::path& square_file,
+                      const std::filesystem::path& circle_file, double a,
+                      const std::filesystem::path& out);
+
 /// Both models over the list `cas` (one `program run` process per case, `jobs` at a
 /// time; finished cases are kept); writes chart.csv and chart.{png,pdf} into out.
 int chart_command(const std::string& program, const common::Scene& base,

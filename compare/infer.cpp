@@ -3,10 +3,6 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
-// Boost 1.74's pchip.hpp calls isnan unqualified: std::isnan must be visible at global scope.
-using std::isnan;
-#include <boost/math/interpolators/pchip.hpp>
-#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <map>
@@ -14,6 +10,7 @@ using std::isnan;
 #include <stdexcept>
 
 #include "axisym/run.hpp"
+#include "compare/database.hpp"
 
 namespace capsule::compare {
 
@@ -25,70 +22,16 @@ const char* const kColumn[kInferMetrics] = {"length", "apparent_size_ratio", "ax
                                             "velocity"};
 const char* const kLabel[kInferMetrics] = {"L/ell", "a_app/ell", "L_a/ell", "v_O/V"};
 
-// y(x) through the points (monotone cubic: no overshoot between grid points, so a
-// monotone metric stays monotone and the inversion has one answer); linear below 4 points.
-std::optional<double> interp1(std::vector<double> x, std::vector<double> y, double at) {
-  if (x.size() < 2 || at < x.front() || at > x.back()) return std::nullopt;
-  if (x.size() < 4) {
-    const std::size_t i = std::min<std::size_t>(
-        x.size() - 2, std::upper_bound(x.begin(), x.end(), at) - x.begin() - 1);
-    const double t = (at - x[i]) / (x[i + 1] - x[i]);
-    return y[i] + t * (y[i + 1] - y[i]);
-  }
-  return boost::math::interpolators::pchip<std::vector<double>>(std::move(x), std::move(y))(at);
-}
-
 }  // namespace
 
 DatabaseModel::DatabaseModel(const fs::path& file) : file_(file) {
-  std::ifstream in(file);
-  if (!in) throw std::runtime_error(file.string() + " cannot be read");
-  std::string line;
-  std::getline(in, line);
-  std::map<std::string, int> col;
-  {
-    std::stringstream h(line);
-    std::string name;
-    for (int k = 0; std::getline(h, name, ','); ++k) col[name] = k;
-  }
-  for (const char* c :
-       {"size_ratio", "ca", "steady", kColumn[0], kColumn[1], kColumn[2], kColumn[3]})
-    if (!col.count(c))
-      throw std::runtime_error(file.string() + " has no column " + c +
-                               " (a database.csv of capsule sweep)");
-  std::map<double, Row> by_a;
-  while (std::getline(in, line)) {
-    std::vector<std::string> f;
-    std::stringstream l(line);
-    for (std::string item; std::getline(l, item, ',');) f.push_back(item);
-    f.resize(col.size());
-    auto num = [&](const char* c) {
-      const std::string& s = f[col[c]];
-      return s.empty() ? NAN : std::stod(s);
-    };
-    // Only steady shapes are charted, and those whose metrics stood still in mesh-scale
-    // folds (sweep.cpp: stationary); a database without that column charts steady ones.
-    if (num(col.count("stationary") ? "stationary" : "steady") != 1.0) continue;
-    MetricVector m;
-    for (int k = 0; k < kInferMetrics; ++k) m[k] = num(kColumn[k]);
-    if (!std::all_of(m.begin(), m.end(), [](double v) { return std::isfinite(v); })) continue;
-    Row& r = by_a[num("size_ratio")];
-    r.a = num("size_ratio");
-    r.ca.push_back(num("ca"));
-    for (int k = 0; k < kInferMetrics; ++k) r.m[k].push_back(m[k]);
-    ++rows_;
-  }
-  for (auto& [a, r] : by_a) {
-    // database.csv is sorted by Ca within a/ell (sweep.cpp); sort anyway for other files.
-    std::vector<std::size_t> order(r.ca.size());
-    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-    std::sort(order.begin(), order.end(), [&](auto i, auto j) { return r.ca[i] < r.ca[j]; });
-    Row s{r.a, {}, {}, {}};
-    for (std::size_t i : order) {
-      s.ca.push_back(r.ca[i]);
-      for (int k = 0; k < kInferMetrics; ++k) s.m[k].push_back(r.m[k][i]);
-    }
-    if (s.ca.size() >= 2) rows_by_a_.push_back(std::move(s));
+  const std::vector<std::string> columns(std::begin(kColumn), std::end(kColumn));
+  for (DatabaseSeries& s : read_database(file, columns).series) {
+    rows_ += s.ca.size();
+    if (s.ca.size() < 2) continue;
+    Row r{s.a, std::move(s.ca), {}, {}};
+    for (int k = 0; k < kInferMetrics; ++k) r.m[k] = std::move(s.value[kColumn[k]]);
+    rows_by_a_.push_back(std::move(r));
   }
   if (rows_by_a_.size() < 2)
     throw std::runtime_error(file.string() +

@@ -73,15 +73,26 @@ INSTANTIATE_TEST_SUITE_P(
 
 TEST(Cli, CompareAndPlotRefuseBadInput) {
   for (const char* args :
-       {"compare --quiet --ca -1", "compare --quiet --mesh 9",
-        "compare --quiet --chart --ca 0.01,x", "compare --quiet --chart --jobs 0",
-        "plot /nonexistent_capsule_folder", "compare --camax --levels 0 --out /proc/x",
-        "compare --camax --size-ratios 0.9,2 --out /proc/x", "compare --camax --tol 0.7",
-        "camax --bracket 0.05 --out /proc/x", "camax --bracket 0.06,0.05 --out /proc/x",
-        "study stiffness --out /proc/x", "study film --out /proc/x", "camax --steady --out /proc/x",
+       {"compare --quiet --ca -1",
+        "compare --quiet --mesh 9",
+        "compare --quiet --chart --ca 0.01,x",
+        "compare --quiet --chart --jobs 0",
+        "plot /nonexistent_capsule_folder",
+        "compare --camax --levels 0 --out /proc/x",
+        "compare --camax --size-ratios 0.9,2 --out /proc/x",
+        "compare --camax --tol 0.7",
+        "camax --bracket 0.05 --out /proc/x",
+        "camax --bracket 0.06,0.05 --out /proc/x",
+        "study stiffness --out /proc/x",
+        "study film --out /proc/x",
+        "camax --steady --out /proc/x",
         "compare --pores circle --out /proc/x",
         "compare --pores circle,square --chart --out /proc/x",
-        "compare --pores circle,square --jobs 2 --out /proc/x"}) {
+        "compare --pores circle,square --jobs 2 --out /proc/x",
+        "compare --databases /nonexistent_capsule_db --out /proc/x",
+        "compare --databases /nonexistent_capsule_a,/nonexistent_capsule_b --out /proc/x",
+        "compare --databases a,b --chart --out /proc/x",
+        "compare --databases a,b --mesh 2 --out /proc/x"}) {
     const Result r = capsule(args);
     EXPECT_EQ(r.status, 2) << args << ": " << r.err;
     EXPECT_EQ(lines(r.err), 1) << args << ": " << r.err;

@@ -36,6 +36,15 @@ fs::path write_database(const std::string& name, const Metrics& f,
   return p;
 }
 
+// The model of such a database; the file is removed once read.
+DatabaseModel database(const std::string& name, const Metrics& f,
+                       const std::function<bool(double, double)>& steady = {}) {
+  const fs::path p = write_database(name, f, steady);
+  DatabaseModel db(p);
+  fs::remove(p);
+  return db;
+}
+
 // Smooth, and like the charts: L grows with a and Ca, a_app a little below a.
 MetricVector charted(double a, double ca) {
   const double L = 2.0 * a * (1.0 + 4.0 * ca * a) - 0.3;
@@ -52,7 +61,7 @@ InferInput measured(const MetricVector& m, double length_error, double size_erro
 }  // namespace
 
 TEST(Infer, ReturnsTheCaseOffTheGridInsideItsInterval) {
-  DatabaseModel db(write_database("infer_db", charted));
+  DatabaseModel db = database("infer_db", charted);
   EXPECT_EQ(db.rows(), 99u);  // the unsteady row left out
   for (const auto& [a, ca] :
        {std::pair{0.93, 0.037}, std::pair{1.08, 0.015}, std::pair{0.76, 0.072}}) {
@@ -73,7 +82,7 @@ TEST(Infer, ReturnsTheCaseOffTheGridInsideItsInterval) {
 }
 
 TEST(Infer, IntervalGrowsWithTheMeasurementErrors) {
-  DatabaseModel db(write_database("infer_db_err", charted));
+  DatabaseModel db = database("infer_db_err", charted);
   const MetricVector m = charted(0.95, 0.04);
   const InferResult tight = infer(db, measured(m, 0.005, 0.002));
   const InferResult loose = infer(db, measured(m, 0.02, 0.008));
@@ -86,7 +95,7 @@ TEST(Infer, IntervalGrowsWithTheMeasurementErrors) {
 }
 
 TEST(Infer, SaysWhenTheMeasurementsAreOutsideTheDatabase) {
-  DatabaseModel db(write_database("infer_db_out", charted));
+  DatabaseModel db = database("infer_db_out", charted);
   // Longer than any capsule in the database at its size.
   MetricVector m = charted(0.9, 0.05);
   m[kLength] += 1.5;
@@ -98,9 +107,9 @@ TEST(Infer, SaysWhenTheMeasurementsAreOutsideTheDatabase) {
 TEST(Infer, SaysWhenTheShapeDoesNotDetermineCa) {
   // L independent of Ca (as at small Ca, where the capsule barely deforms): a_app fixes
   // a/ell, nothing fixes Ca.
-  DatabaseModel db(write_database("infer_db_flat", [](double a, double ca) {
+  DatabaseModel db = database("infer_db_flat", [](double a, double ca) {
     return MetricVector{2.0 * a, a, 2.0 * a, 1.1 + ca};
-  }));
+  });
   const InferResult r = infer(db, measured({1.8, 0.9, 0, 0}, 0.01, 0.005));
   EXPECT_EQ(r.status, "ill_posed") << r.message;
   // With the velocity ratio measured too, Ca is determined again.
@@ -114,21 +123,21 @@ TEST(Infer, SaysWhenTheShapeDoesNotDetermineCa) {
 TEST(Infer, InterpolationErrorOfAKinkedMetricIsNotZero) {
   // A metric with a kink between grid points (a parachute appearing) gives a leave-one-out
   // error; a linear one gives none (PCHIP reproduces it).
-  DatabaseModel smooth(write_database("infer_db_lin", [](double a, double ca) {
+  DatabaseModel smooth = database("infer_db_lin", [](double a, double ca) {
     return MetricVector{1 + a + ca, a, 1 + a, 1.1};
-  }));
+  });
   EXPECT_LT(smooth.interpolation_error()[kLength], 1e-12);
-  DatabaseModel kinked(write_database("infer_db_kink", [](double a, double ca) {
+  DatabaseModel kinked = database("infer_db_kink", [](double a, double ca) {
     return MetricVector{1 + a + 5 * std::max(0.0, ca - 0.035), a, 1 + a, 1.1};
-  }));
+  });
   EXPECT_GT(kinked.interpolation_error()[kLength], 1e-3);
 }
 
 TEST(Infer, AnswerOnTheLastSteadyCaOfItsRows) {
   // Rows from a/ell = 1.0 on end at Ca 0.06 (no steady shape above Ca_max): an answer there
   // has no point beyond it, and the derivatives must be taken on the other side.
-  DatabaseModel db(write_database("infer_db_edge", charted,
-                                  [](double a, double ca) { return a < 0.99 || ca <= 0.06; }));
+  DatabaseModel db = database("infer_db_edge", charted,
+                              [](double a, double ca) { return a < 0.99 || ca <= 0.06; });
   const InferResult r = infer(db, measured(charted(1.05, 0.06), 0.01, 0.005));
   ASSERT_EQ(r.status, "ok") << r.message;
   EXPECT_NEAR(r.a, 1.05, 2e-3);
