@@ -1,5 +1,9 @@
 #include "compare/case_runs.hpp"
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -16,9 +20,32 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// The folder's run: partial/ of an interrupted attempt is removed first, so the run never
-// meets another run's files there and needs no --overwrite.
-bool run_in(const std::string& program, const fs::path& dir) {
+enum class Attempt { Finished, Failed, Busy };
+
+// Held while this process runs the folder's case: two sweeps (or a sweep and a Slurm task)
+// on one folder never run the same case at once. flock is released when the holder exits,
+// killed or not, so an interrupted runner leaves no stale lock.
+class CaseLock {
+ public:
+  explicit CaseLock(const fs::path& dir)
+      : fd_(::open((dir / ".lock").c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644)) {}
+  ~CaseLock() {
+    if (fd_ >= 0) ::close(fd_);
+  }
+  CaseLock(const CaseLock&) = delete;
+  CaseLock& operator=(const CaseLock&) = delete;
+  bool acquired() const { return fd_ >= 0 && ::flock(fd_, LOCK_EX | LOCK_NB) == 0; }
+
+ private:
+  int fd_;
+};
+
+// The folder's run: partial/ of an interrupted attempt is removed first (under the lock, so
+// never another live run's), so the run needs no --overwrite.
+Attempt run_in(const std::string& program, const fs::path& dir) {
+  const CaseLock lock(dir);
+  if (!lock.acquired()) return Attempt::Busy;
+  if (fs::exists(dir / "summary.json")) return Attempt::Finished;  // finished meanwhile
   fs::remove_all(dir / "partial");
   const std::string cmd = shell_quoted(program) + " run --quiet --case " +
                           shell_quoted((dir / "input.toml").string()) + " --out " +
@@ -31,7 +58,7 @@ bool run_in(const std::string& program, const fs::path& dir) {
       fs::rename(e.path(), dir / e.path().filename());
     fs::remove(dir / "partial");
   }
-  return ok;
+  return ok ? Attempt::Finished : Attempt::Failed;
 }
 
 }  // namespace
@@ -41,12 +68,14 @@ bool run_case(const std::string& program, const CaseRun& c, bool quiet) {
   common::Scene s = c.scene;
   s.quiet = true, s.out.clear();
   std::ofstream(c.dir / "input.toml") << case_toml(s, "a case of a chart or sweep");
-  const bool ok = run_in(program, c.dir);
+  const Attempt a = run_in(program, c.dir);
   // One fprintf per line: stdio locks the stream, so lines from parallel cases stay whole.
   if (!quiet)
     std::fprintf(stderr, "%s: %s\n", c.label.c_str(),
-                 ok ? read_summary(c.dir).value("outcome", "?").c_str() : "failed (see run.log)");
-  return ok;
+                 a == Attempt::Finished ? read_summary(c.dir).value("outcome", "?").c_str()
+                 : a == Attempt::Busy   ? "left to the process already running it"
+                                        : "failed (see run.log)");
+  return a != Attempt::Failed;
 }
 
 int run_case_folder(const std::string& program, const fs::path& dir) {
@@ -56,7 +85,16 @@ int run_case_folder(const std::string& program, const fs::path& dir) {
     return input_error("sweep",
                        "--run-case: " + dir.string() +
                            " is not allowed; allowed: a case folder with a valid input.toml");
-  return run_in(program, dir) ? 0 : 1;
+  switch (run_in(program, dir)) {
+    case Attempt::Finished:
+      return 0;
+    case Attempt::Busy:
+      std::printf("%s: left to the process already running it\n", dir.string().c_str());
+      return 0;
+    case Attempt::Failed:
+      break;
+  }
+  return 1;
 }
 
 std::string shell_quoted(const std::string& s) {

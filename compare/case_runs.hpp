@@ -21,12 +21,14 @@ struct CaseRun {
 };
 
 /// Writes dir/input.toml and runs `program run --case input.toml --quiet --out partial`
-/// (output in dir/run.log); true when the run finished (exit 0 and summary.json). Prints
+/// (output in dir/run.log); true when the run finished (exit 0 and summary.json) or when
+/// another process holds the case's lock (dir/.lock: it runs it; nothing is touched). Prints
 /// one progress line unless quiet.
 bool run_case(const std::string& program, const CaseRun& c, bool quiet);
 
 /// Runs the case whose folder is dir from its input.toml (a Slurm array task); the exit
-/// status of the run, 2 when dir holds no valid input.toml.
+/// status of the run (0 too when another process holds the case), 2 when dir holds no
+/// valid input.toml.
 int run_case_folder(const std::string& program, const std::filesystem::path& dir);
 
 /// Why a finished case folder cannot stand for c: its case.toml (written by `capsule run`)

@@ -2,7 +2,10 @@
 // what is missing, a wider grid adds to the database, and a folder of another scene is
 // refused. The Slurm side is tests/sweep_slurm.sh.
 
+#include <fcntl.h>
 #include <gtest/gtest.h>
+#include <sys/file.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -109,5 +112,29 @@ TEST(Sweep, RowStopsAboveItsFirstCaWithoutSteadyShape) {
     EXPECT_EQ(stationary(lines_of(out / "database.csv")[1]), drift < 1e-3 ? "1" : "0")
         << "drift " << drift;
   }
+  fs::remove_all(out);
+}
+
+// A case another process holds (its .lock) is left alone: a second runner neither removes
+// its partial/ nor runs it, and says so.
+TEST(Sweep, LockedCaseIsLeftToItsRunner) {
+  const fs::path out =
+      fs::temp_directory_path() / ("capsule_sweep_lock_" + std::to_string(::getpid()));
+  fs::remove_all(out);
+  const fs::path dir = out / "cases" / "a0.9_ca0.05";
+  fs::create_directories(dir / "partial");
+  std::ofstream(dir / "partial" / "marker") << "a live run's file\n";
+  std::ofstream(dir / "input.toml") << "size_ratio = 0.9\nca = 0.05\nmesh = 1\n";
+  const int fd = ::open((dir / ".lock").c_str(), O_RDWR | O_CREAT, 0644);
+  ASSERT_GE(fd, 0);
+  ASSERT_EQ(::flock(fd, LOCK_EX | LOCK_NB), 0);
+  EXPECT_EQ(capsule("sweep --run-case " + dir.string()), 0);
+  EXPECT_TRUE(fs::exists(dir / "partial" / "marker"));
+  EXPECT_FALSE(fs::exists(dir / "run.log"));
+  EXPECT_FALSE(fs::exists(dir / "summary.json"));
+  ::close(fd);  // released: now the case runs
+  EXPECT_EQ(capsule("sweep --run-case " + dir.string()), 0);
+  EXPECT_TRUE(fs::exists(dir / "summary.json"));
+  EXPECT_FALSE(fs::exists(dir / "partial"));
   fs::remove_all(out);
 }
