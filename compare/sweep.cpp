@@ -150,9 +150,12 @@ double metric(const nlohmann::json& s, const char* name) {
 // Metrics held though the shape criterion was never met: a plain membrane folded at the
 // mesh scale (hoop compression, section 5 of the paper) flutters there at 1e-3 V for ever,
 // while L, L_a and v_O stand still to 1e-4 (square pore, a/ell 1.1, Ca 0.05, level 2, t = 8
-// to 40). Such a case is charted like a steady one, with its drift in the CSV.
+// to 40). Such a case is charted like a steady one, with its drift in the CSV. The bound,
+// 3e-3, is a third of the 1 % at which a chart is read; above it are fold-pattern jumps (L
+// -1 % for two time units, a/ell 1.0, Ca 0.08) and creep near Ca_max (a/ell 1.0, Ca 0.1:
+// 4e-3 over the last 10 time units, still growing).
 constexpr double kDriftWindow = 10.0;  // time units at the end of the run
-constexpr double kStationaryDrift = 1e-3;
+constexpr double kStationaryDrift = 3e-3;
 
 // The largest relative range of L, L_a and v_O over the last kDriftWindow of the run's
 // history.csv; NaN when the run is shorter or has no history.

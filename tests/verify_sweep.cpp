@@ -91,7 +91,7 @@ TEST(Sweep, RowStopsAboveItsFirstCaWithoutSteadyShape) {
   EXPECT_EQ(stationary(db[2]), "0");
 
   // A run that met its time limit with L, L_a and v_O still to 1e-4 over its last 10 time
-  // units (folds fluttering) is stationary; with a drift of 2e-3 it is not.
+  // units (folds fluttering) is stationary; with a drift of 5e-3 it is not.
   const fs::path steady = out / "cases" / "a1.1_ca0.05";
   std::string summary;
   {
@@ -101,7 +101,7 @@ TEST(Sweep, RowStopsAboveItsFirstCaWithoutSteadyShape) {
   const std::size_t at = summary.find("\"steady\"", summary.find("\"outcome\""));
   ASSERT_NE(at, std::string::npos);
   std::ofstream(steady / "summary.json") << summary.replace(at, 8, "\"time_limit\"");
-  for (const double drift : {1e-4, 2e-3}) {
+  for (const double drift : {1e-4, 5e-3}) {
     {
       std::ofstream h(steady / "history.csv");
       h << "t,length,axial_length,velocity\n";
@@ -109,7 +109,7 @@ TEST(Sweep, RowStopsAboveItsFirstCaWithoutSteadyShape) {
         h << 0.5 * k << ',' << 2.0 * (1 + drift * (k % 2)) << ",1.9," << 1.2 << '\n';
     }
     ASSERT_EQ(capsule("sweep --collect --quiet --out " + out.string()), 0);
-    EXPECT_EQ(stationary(lines_of(out / "database.csv")[1]), drift < 1e-3 ? "1" : "0")
+    EXPECT_EQ(stationary(lines_of(out / "database.csv")[1]), drift < 3e-3 ? "1" : "0")
         << "drift " << drift;
   }
   fs::remove_all(out);
