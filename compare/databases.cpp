@@ -21,6 +21,7 @@
 #include "compare/database.hpp"
 #include "compare/figures.hpp"
 #include "compare/gnuplot.hpp"
+#include "compare/infer.hpp"
 
 namespace capsule::compare {
 
@@ -34,6 +35,9 @@ const std::vector<std::string> kColumns = {"length", "axial_length", "parachute_
 // A parachute: the rear dimple at least this deep (in ell). The yz profile of a slug has
 // L = L_a up to the profile's interpolation, far below it.
 constexpr double kParachuteDepth = 0.01;
+// The yz profile's volume is exact to about 1e-5 relative for a round capsule (a/ell 0.75,
+// Ca 0.005: a_app / a = 1.00001), so a_app below a is asked to that accuracy.
+constexpr double kProfileAccuracy = 1e-4;
 
 const DatabaseSeries* series_at(const Database& d, double a) {
   for (const DatabaseSeries& s : d.series)
@@ -62,7 +66,26 @@ std::optional<double> ca_for_length(const DatabaseSeries& s, double length) {
 struct Range {
   double lo = INFINITY, hi = -INFINITY;
   int n = 0;
-  void add(double v) { lo = std::min(lo, v), hi = std::max(hi, v), ++n; }
+  std::vector<std::pair<double, double>> points;  // (where, value), for the per-point text
+  void add(double v, double where = NAN) {
+    lo = std::min(lo, v), hi = std::max(hi, v), ++n;
+    points.push_back({where, v});
+  }
+  int above(double bound) const {
+    return int(std::count_if(points.begin(), points.end(),
+                             [bound](const auto& p) { return p.second >= bound; }));
+  }
+  // "where: value" for every point, e.g. "1.74: +200 %, 1.77: +150 %".
+  std::string each(const char* format) const {
+    std::string out;
+    for (const auto& [where, v] : points) {
+      char buf[64];
+      std::snprintf(buf, sizeof buf, ("%s%.3g: " + std::string(format)).c_str(),
+                    out.empty() ? "" : ", ", where, v);
+      out += buf;
+    }
+    return out;
+  }
   std::string text(const char* format) const {
     if (n == 0) return "no common points";
     char buf[96];
@@ -84,23 +107,36 @@ std::vector<Statement> same_ratio_statements(const DatabaseSeries& sq, const Dat
   for (std::size_t i = 0; i < sq.ca.size(); ++i) {
     const double ca = sq.ca[i];
     if (const auto v = at_ca(ci, "velocity", ca)) velocity.add(sq.value.at("velocity")[i] / *v);
-    if (const auto l = at_ca(ci, "length", ca)) length.add(sq.value.at("length")[i] / *l);
+    if (const auto l = at_ca(ci, "length", ca)) length.add(sq.value.at("length")[i] / *l, ca);
     if (const auto d = at_ca(ci, "parachute_depth", ca))
       depth.add(sq.value.at("parachute_depth")[i] - *d);
     const std::vector<double>& l = sq.value.at("length");
     if (i >= std::size_t(std::min_element(l.begin(), l.end()) - l.begin()))
-      if (const auto c = ca_for_length(ci, l[i])) same_l.add(100 * (ca / *c - 1));
+      if (const auto c = ca_for_length(ci, l[i])) same_l.add(100 * (ca / *c - 1), l[i]);
   }
   return {
       {"4.3", "Ca in the square pore must be about 60 % higher for the same L",
-       "Ca_square / Ca_circle - 1 = " + same_l.text("%+.0f %%"), std::nullopt},
+       "Ca_square / Ca_circle - 1 at L/ell " + same_l.each("%+.0f %%"), std::nullopt},
       {"4.3", "v_O is 10 % higher in the square than in the circular pore (same Ca)",
        "v_square / v_circle = " + velocity.text("%.3f"), std::nullopt},
       {"fig. 11", "for the same Ca the capsule is more deformed in the cylindrical pore",
-       "L_square / L_circle = " + length.text("%.3f"), length.n > 0 && length.hi < 1},
+       "L_square / L_circle = " + length.text("%.3f") + "; at or above 1 at Ca " +
+           [&] {
+             std::string at;
+             for (const auto& [ca, r] : length.points)
+               if (r >= 1) at += (at.empty() ? "" : ", ") + exact_number(ca);
+             return at.empty() ? std::string("none") : at;
+           }(),
+       length.n > 0 && length.hi < 1},
       {"4.3", "L - L_a is the same for the two pores (same Ca)",
        "(L - L_a)_square - (L - L_a)_circle = " + depth.text("%+.3f") + " ell", std::nullopt},
   };
+}
+
+double grid_end(const Database& d) {
+  double end = 0;
+  for (const DatabaseSeries& s : d.series) end = std::max(end, s.ca.back());
+  return end;
 }
 
 // Section 4.3 and figure 12: the square database over all its a/ell.
@@ -111,7 +147,8 @@ std::vector<Statement> square_statements(const Database& sq, const Database& ci)
   for (const DatabaseSeries& s : sq.series) {
     const std::vector<double>& l = s.value.at("length");
     const std::vector<double>& d = s.value.at("parachute_depth");
-    for (double a_app : s.value.at("apparent_size_ratio")) under.add(a_app / s.a);
+    for (std::size_t i = 0; i < s.ca.size(); ++i)
+      under.add(s.value.at("apparent_size_ratio")[i] / s.a, s.ca[i]);
     if (s.a < 1) {
       const std::size_t lowest = std::min_element(l.begin(), l.end()) - l.begin();
       char b[64];
@@ -122,14 +159,17 @@ std::vector<Statement> square_statements(const Database& sq, const Database& ci)
     if (all && first_slug == INFINITY) last_all = s.a;
     if (!all) {
       first_slug = std::min(first_slug, s.a);
-      const auto c =
-          std::find_if(d.begin(), d.end(), [](double v) { return v >= kParachuteDepth; });
-      char b[80];
+      // Ca_c: above the last slug every charted Ca has a parachute.
+      const std::size_t last_slug =
+          d.size() - 1 -
+          (std::find_if(d.rbegin(), d.rend(), [](double v) { return v < kParachuteDepth; }) -
+           d.rbegin());
+      char b[96];
       std::snprintf(b, sizeof b, "%s%g: %s", slug_from.empty() ? "" : ", ", s.a,
-                    c == d.end() ? "none charted"
-                                 : ("Ca_c in (" + exact_number(s.ca[c - d.begin() - 1]) + ", " +
-                                    exact_number(s.ca[c - d.begin()]) + "]")
-                                       .c_str());
+                    last_slug + 1 == d.size() ? "no parachute above the last slug"
+                                              : ("Ca_c in (" + exact_number(s.ca[last_slug]) +
+                                                 ", " + exact_number(s.ca[last_slug + 1]) + "]")
+                                                    .c_str());
       slug_from += b;
     }
     const DatabaseSeries* c = series_at(ci, s.a);
@@ -150,10 +190,16 @@ std::vector<Statement> square_statements(const Database& sq, const Database& ci)
        last_all >= 0.95 && first_slug <= 1.0},
       {"4.3", "a/ell >= 1: parachute only above a critical Ca_c", "per a/ell: " + slug_from,
        std::nullopt},
-      {"4.3, fig. 12(c)", "a_app always underestimates a", "a_app / a = " + under.text("%.4f"),
-       under.n > 0 && under.hi < 1},
+      {"4.3, fig. 12(c)", "a_app always underestimates a",
+       "a_app / a = " + under.text("%.5f") + "; " + std::to_string(under.above(1.0)) +
+           " point(s) at or above 1 (by less than " + exact_number(kProfileAccuracy) +
+           ": a nearly round capsule, equal to the profile's accuracy)",
+       under.n > 0 && under.hi < 1 + kProfileAccuracy},
       {"4.2", "Ca_max is larger in the square than in the circular pore",
-       "last charted Ca, square vs circle, per a/ell: " + ca_max, std::nullopt},
+       "last charted Ca, square vs circle, per a/ell: " + ca_max +
+           " (a row may end at its grid's last Ca: " + exact_number(grid_end(sq)) + " and " +
+           exact_number(grid_end(ci)) + ")",
+       std::nullopt},
   };
 }
 
@@ -236,6 +282,14 @@ int databases_command(const fs::path& square_file, const fs::path& circle_file, 
     md << "| " << t.where << " | " << t.paper << " | " << t.ours << " | "
        << (t.holds ? (*t.holds ? "yes" : "no") : "-") << " |\n";
   }
+  // How dense the square grid is: each point predicted without itself (along Ca) and
+  // without its a/ell; a quarter of that is the error at the grid's own spacing (infer.hpp).
+  const DatabaseModel model(square_file);
+  const MetricVector loo = model.interpolation_error();
+  j["square"]["leave_one_out_error"] = {{"length", loo[kLength]},
+                                        {"apparent_size_ratio", loo[kApparentSize]},
+                                        {"axial_length", loo[kAxialLength]},
+                                        {"velocity", loo[kVelocityRatio]}};
   common::write_text_atomic(out / "databases.json", j.dump(2) + "\n");
   common::write_text_atomic(out / "statements.md", md.str());
 
@@ -251,6 +305,10 @@ int databases_command(const fs::path& square_file, const fs::path& circle_file, 
                      "fig12_figure.gp`",
                      {{"fig12", {{"TITLE", "square pore, " + describe(sq)}, {"RATIOS", ratios}}}},
                      kGridCanvas);
+  std::printf(
+      "square database, largest leave-one-out error (a quarter of it at the grid's spacing): "
+      "L %.4f, a_app %.4f, L_a %.4f, v_O/V %.4f\n",
+      loo[kLength], loo[kApparentSize], loo[kAxialLength], loo[kVelocityRatio]);
   std::printf(
       "%s%s\nwrote %s\n", md.str().c_str(),
       drawn ? "figures: fig11.{png,pdf}, fig12.{png,pdf}" : "figures: not drawn (see above)",

@@ -104,7 +104,7 @@ std::array<double, 4> DatabaseModel::domain() const {
 
 std::string DatabaseModel::name() const {
   return "database " + file_.string() + " (" + std::to_string(rows_) +
-         " steady cases, interpolated)";
+         " charted cases: steady, or stationary in folds; interpolated)";
 }
 
 std::vector<std::array<double, 2>> DatabaseModel::search_points() const {
