@@ -32,8 +32,8 @@ TEST(SquareRoundTrip, RunsOffTheGridComeBackInsideTheInterval) {
     // below reading a chart by eye (0.02 ell on L, 0.005 on v_O / V).
     const std::optional<MetricVector> p = db.at(a, ca);
     ASSERT_TRUE(p.has_value());
-    std::printf("a/ell %g Ca %g: database - run: L %+.4f, a_app %+.4f, L_a %+.4f, v %+.4f\n", a,
-                ca, (*p)[kLength] - r.metrics.length,
+    std::printf("a/ell %g Ca %g: database - run: L %+.4f, a_app %+.4f, L_a %+.4f, v %+.4f\n", a, ca,
+                (*p)[kLength] - r.metrics.length,
                 (*p)[kApparentSize] - r.metrics.apparent_size_ratio,
                 (*p)[kAxialLength] - r.metrics.axial_length, (*p)[kVelocityRatio] - r.velocity);
     EXPECT_LT(std::abs((*p)[kLength] - r.metrics.length), 0.02) << a;
