@@ -14,16 +14,12 @@ namespace capsule::compare {
 
 namespace fs = std::filesystem;
 
-namespace {
-
-std::vector<std::string> split(const std::string& line) {
+std::vector<std::string> split_csv_line(const std::string& line) {
   std::vector<std::string> f;
   std::stringstream l(line);
   for (std::string item; std::getline(l, item, ',');) f.push_back(item);
   return f;
 }
-
-}  // namespace
 
 Database read_database(const fs::path& file, const std::vector<std::string>& columns) {
   std::ifstream in(file);
@@ -32,7 +28,7 @@ Database read_database(const fs::path& file, const std::vector<std::string>& col
   std::getline(in, line);
   std::map<std::string, std::size_t> col;
   {
-    const std::vector<std::string> names = split(line);
+    const std::vector<std::string> names = split_csv_line(line);
     for (std::size_t k = 0; k < names.size(); ++k) col[names[k]] = k;
   }
   const std::string charted = col.count("stationary") ? "stationary" : "steady";
@@ -45,7 +41,7 @@ Database read_database(const fs::path& file, const std::vector<std::string>& col
   Database db;
   std::map<double, DatabaseSeries> by_a;
   while (std::getline(in, line)) {
-    std::vector<std::string> f = split(line);
+    std::vector<std::string> f = split_csv_line(line);
     f.resize(col.size());
     auto num = [&](const std::string& c) {
       const std::string& s = f[col.at(c)];

@@ -30,6 +30,9 @@ struct Database {
 /// lacks a column.
 Database read_database(const std::filesystem::path& file, const std::vector<std::string>& columns);
 
+/// The fields of one CSV line (no quoting: the project's CSV files have none).
+std::vector<std::string> split_csv_line(const std::string& line);
+
 /// y(x) through the points (x increasing) by monotone cubics (PCHIP: no overshoot between
 /// grid points, so a monotone metric stays monotone and an inversion has one answer);
 /// linear below 4 points; nullopt outside [x.front(), x.back()].

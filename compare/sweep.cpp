@@ -30,6 +30,7 @@
 #include "compare/case_runs.hpp"
 #include "compare/cli.hpp"
 #include "compare/commands.hpp"
+#include "compare/database.hpp"
 #include "compare/figures.hpp"
 #include "compare/jobs.hpp"
 
@@ -163,11 +164,10 @@ double metric_drift(const fs::path& dir) {
   std::ifstream in(dir / "history.csv");
   std::string line;
   if (!std::getline(in, line)) return kNaN;
-  std::map<std::string, int> col;
+  std::map<std::string, std::size_t> col;
   {
-    std::stringstream h(line);
-    std::string name;
-    for (int k = 0; std::getline(h, name, ','); ++k) col[name] = k;
+    const std::vector<std::string> header = split_csv_line(line);
+    for (std::size_t k = 0; k < header.size(); ++k) col[header[k]] = k;
   }
   const std::array<const char*, 3> names = {"length", "axial_length", "velocity"};
   if (!col.count("t") ||
@@ -175,11 +175,10 @@ double metric_drift(const fs::path& dir) {
     return kNaN;
   std::vector<std::array<double, 4>> rows;  // t and the three metrics
   while (std::getline(in, line)) {
-    std::vector<double> f;
-    std::stringstream l(line);
-    for (std::string item; std::getline(l, item, ',');) f.push_back(std::atof(item.c_str()));
+    const std::vector<std::string> f = split_csv_line(line);
     if (f.size() < col.size()) continue;
-    rows.push_back({f[col["t"]], f[col[names[0]]], f[col[names[1]]], f[col[names[2]]]});
+    auto num = [&](const char* c) { return std::atof(f[col.at(c)].c_str()); };
+    rows.push_back({num("t"), num(names[0]), num(names[1]), num(names[2])});
   }
   if (rows.empty() || rows.back()[0] - rows.front()[0] < kDriftWindow) return kNaN;
   double drift = 0;
