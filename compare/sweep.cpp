@@ -24,6 +24,7 @@
 #include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 
 #include "compare/case_file.hpp"
@@ -102,22 +103,32 @@ bool no_steady_state(const std::string& outcome) {
   return outcome == "continuous_elongation" || outcome == "continuous_deformation";
 }
 
-// A case not finished above a Ca at which its a/ell already elongated without end: Ca_max
-// lies below it, so it has no steady shape either and the sweep spends no run on it (the
-// database's rows end at the last steady Ca, issue 12).
-bool above_ca_max(const std::vector<Case>& cases, const Case& c) {
+// Per a/ell, the lowest Ca whose run elongated or deformed without end: Ca_max lies below
+// it, so a case above it has no steady shape either and the sweep spends no run on it (the
+// database's rows end at the last steady Ca, issue 12). One pass over the summaries; `row`
+// restricts it to one a/ell.
+using RowLimits = std::map<double, double>;
+RowLimits row_limits(const std::vector<Case>& cases, std::optional<double> row = std::nullopt) {
+  RowLimits limits;
   for (const Case& o : cases) {
-    if (o.ratio != c.ratio || o.ca >= c.ca) continue;
+    if (row && o.ratio != *row) continue;
     const nlohmann::json s = read_summary(o.dir);
-    if (s.is_object() && no_steady_state(s.value("outcome", ""))) return true;
+    if (!s.is_object() || !no_steady_state(s.value("outcome", ""))) continue;
+    auto [it, added] = limits.emplace(o.ratio, o.ca);
+    if (!added) it->second = std::min(it->second, o.ca);
   }
-  return false;
+  return limits;
 }
 
-CaseState case_state(const std::vector<Case>& cases, const Case& c) {
+bool above_ca_max(const RowLimits& limits, const Case& c) {
+  const auto it = limits.find(c.ratio);
+  return it != limits.end() && c.ca > it->second;
+}
+
+CaseState case_state(const RowLimits& limits, const Case& c) {
   if (fs::exists(c.dir / "summary.json")) return CaseState::Finished;
   if (live_in_slurm(c.dir)) return CaseState::Live;
-  if (above_ca_max(cases, c)) return CaseState::AboveCaMax;
+  if (above_ca_max(limits, c)) return CaseState::AboveCaMax;
   if (fs::exists(c.dir / "run.log")) return CaseState::Failed;
   return CaseState::NotRun;
 }
@@ -206,8 +217,9 @@ std::map<CaseState, int> collect(const std::vector<Case>& cases, const fs::path&
         "steady_residual,pore,model,membrane,law,skalak_c,mesh_level,wall_element_size,"
         "steady_solve,metric_drift,stationary,version\n";
   st << "folder,size_ratio,ca,state,outcome,wall_seconds\n";
+  const RowLimits limits = row_limits(cases);
   for (const Case& c : cases) {
-    const CaseState state = case_state(cases, c);
+    const CaseState state = case_state(limits, c);
     ++counts[state];
     const nlohmann::json s = read_summary(c.dir);
     const std::string outcome = s.is_null() ? "" : s.value("outcome", "");
@@ -391,9 +403,10 @@ int sweep_command(const std::string& program, const SweepOptions& o, const fs::p
   }
   const std::vector<Case> cases = known_cases(base, out, o.ratios, o.cas);
   std::vector<Case> todo;
+  const RowLimits limits = row_limits(cases);
   if (!o.collect_only)
     for (const Case& c : cases) {
-      const CaseState st = case_state(cases, c);
+      const CaseState st = case_state(limits, c);
       if (st == CaseState::Finished || st == CaseState::Live || st == CaseState::AboveCaMax)
         continue;
       // The input of a case is written before it is queued, so a Slurm task finds it.
@@ -415,7 +428,7 @@ int sweep_command(const std::string& program, const SweepOptions& o, const fs::p
       std::snprintf(label, sizeof label, "sweep: a/ell = %g, Ca = %g", c.ratio, c.ca);
       jobs.push_back([&program, &cases, c, base, label = std::string(label)] {
         // Asked again as the case starts: a lower Ca of its row may have elongated meanwhile.
-        if (above_ca_max(cases, c)) return true;
+        if (above_ca_max(row_limits(cases, c.ratio), c)) return true;
         return run_case(program, {case_scene(base, c.ratio, c.ca), c.dir, label}, base.quiet);
       });
     }
@@ -454,7 +467,7 @@ int sweep_task(const std::string& program, const fs::path& dir) {
   common::Scene s;
   if (base && !read_case_file(dir / "input.toml", raw, keys) && !to_scene(raw, s)) {
     const std::vector<Case> cases = known_cases(*base, out, {}, {});
-    if (above_ca_max(cases, {s.size_ratio, s.ca, dir})) {
+    if (above_ca_max(row_limits(cases, s.size_ratio), {s.size_ratio, s.ca, dir})) {
       std::printf("%s: not run, a lower Ca of a/ell = %g elongated without end\n",
                   dir.string().c_str(), s.size_ratio);
       return 0;
