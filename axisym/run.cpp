@@ -222,10 +222,13 @@ common::RunResult run(const common::Scene& s, const RunControl& control,
   return res;
 }
 
-common::SteadyStability steady_stability(const common::Scene& s, const std::vector<double>& y) {
+common::SteadyStability steady_stability(const common::Scene& s, const std::vector<double>& y,
+                                         common::StabilityMethod method) {
   Model model(model_options(s));
   AxisymDynamics dyn(model);
-  return common::steady_stability(dyn, y);
+  common::SteadySolveOptions o;
+  o.stability_method = method;
+  return common::steady_stability(dyn, y, o);
 }
 
 common::SteadyBranch steady_branch_krylov(const common::Scene& s,

@@ -9,6 +9,7 @@
 #include "common/run_result.hpp"
 #include "common/scene.hpp"
 #include "common/steady_branch.hpp"
+#include "common/steady_solve.hpp"
 
 namespace capsule::axisym {
 
@@ -35,7 +36,9 @@ common::RunResult run(const common::Scene& s, const RunControl& control = {},
 common::Profile profile_of(const Model& m);
 
 /// The stability check of a steady solve (common/steady_solve.hpp) at the state y of s.
-common::SteadyStability steady_stability(const common::Scene& s, const std::vector<double>& y);
+common::SteadyStability steady_stability(
+    const common::Scene& s, const std::vector<double>& y,
+    common::StabilityMethod method = common::StabilityMethod::Davidson);
 
 /// The common branch continuation (common/steady_branch.hpp, the one the 3D model uses) on
 /// this model, from the steady state y_start at s.ca: a cross-check of steady_branch

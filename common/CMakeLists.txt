@@ -1,7 +1,7 @@
 add_library(capsule_common
   constitutive.cpp pore_flow.cpp quadrature.cpp profile.cpp outcome.cpp scene.cpp io.cpp
   convergence.cpp run_output.cpp checkpoint.cpp driver.cpp run_folder.cpp steady_solve.cpp
-  steady_branch.cpp)
+  stability_davidson.cpp steady_branch.cpp)
 target_include_directories(capsule_common PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(capsule_common
   PUBLIC Eigen3::Eigen Boost::headers nlohmann_json::nlohmann_json

@@ -45,7 +45,8 @@ nlohmann::json steady_solve_json(const SteadySolveReport& p) {
             {"threshold", p.stability_threshold},
             {"marginal", p.marginal},
             {"eigenvalues_re_im", ev},
-            {"note", s.stability.note}}},
+            {"note", s.stability.note},
+            {"wall_seconds", number(s.stability.wall_seconds)}}},
           {"verification",
            {{"method",
              "BDF run from the solution perturbed along the least stable mode; steady by the "

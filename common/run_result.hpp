@@ -60,6 +60,7 @@ struct SteadyStability {
   double rightmost = NAN;                 // largest real part among them
   std::vector<double> least_stable_mode;  // its eigenvector (real part, max |.| = 1)
   std::string note;                       // what was computed, or why not
+  double wall_seconds = NAN;              // the check's own time
 };
 
 struct SteadySolveResult {

@@ -1,5 +1,6 @@
 #include "common/steady_solve.hpp"
 
+#include "common/stability_davidson.hpp"
 #include "common/steady_residual.hpp"
 
 #include <nvector/nvector_serial.h>
@@ -55,6 +56,9 @@ class KrylovStep {
     shift_ = shift;
   }
   double shift() const { return shift_; }
+  /// (s I - J_p)^-1 r with the last factorization.
+  VectorXd precondition(const VectorXd& r) const { return lu_.solve(r); }
+  SteadyResidual& residual() { return g_; }
   /// d for the state y (with G(y) = g); false when GMRES did not reach the tolerance.
   bool solve(const VectorXd& y, const VectorXd& g, double dtau, double tol, VectorXd& d) {
     return solve(y, g, g, dtau, tol, d);
@@ -146,9 +150,9 @@ class LinearisedStep {
 };
 
 // The eigenvalues of the linearised motion about y nearest the unstable half-plane (the
-// dominant ones of the implicit Euler step, dtau = 1).
-SteadyStability stability(KrylovStep& k, const VectorXd& y, const VectorXd& g,
-                          const std::vector<VectorXd>& neutral) {
+// dominant ones of the implicit Euler step, dtau = 1) by Arnoldi over GMRES solves.
+SteadyStability stability_arnoldi(KrylovStep& k, const VectorXd& y, const VectorXd& g,
+                                  const std::vector<VectorXd>& neutral) {
   SteadyStability s;
   const double dtau = 1.0;
   const Eigen::Index n = y.size();
@@ -186,6 +190,45 @@ SteadyStability stability(KrylovStep& k, const VectorXd& y, const VectorXd& g,
                 "the %d dominant eigenvalues of the linearised implicit Euler step (dtau = 1, "
                 "exact Jacobian by GMRES, Arnoldi: %d steps), %zu neutral mode(s) projected out",
                 static_cast<int>(mu.size()), op.ops(), neutral.size());
+  s.note = buf;
+  return s;
+}
+
+// The rightmost eigenvalues of the exact J at y (k holds the LU of I - J_p): by Davidson
+// (stability_davidson.hpp, a few dozen right-hand sides), or by the Arnoldi above when
+// Davidson does not converge or when asked for.
+SteadyStability stability(KrylovStep& k, const VectorXd& y, const VectorXd& g,
+                          const std::vector<VectorXd>& neutral, StabilityMethod method) {
+  if (method == StabilityMethod::Arnoldi) return stability_arnoldi(k, y, g, neutral);
+  const double ynorm = y.norm();
+  const LinearMap jv = [&](const VectorXd& v, VectorXd& out) {
+    const double h = 1e-7 * (1.0 + ynorm) / v.norm();
+    VectorXd gh;
+    if (!k.residual()(y + h * v, gh)) return false;
+    out = (gh - g) / h;
+    return true;
+  };
+  const LinearMap pv = [&](const VectorXd& r, VectorXd& out) {
+    out = k.precondition(r);
+    return out.allFinite();
+  };
+  const DavidsonResult d = rightmost_eigenvalues(jv, pv, neutral, static_cast<int>(y.size()));
+  if (!d.converged) {
+    SteadyStability s = stability_arnoldi(k, y, g, neutral);
+    s.note = d.note + "; then " + s.note;
+    return s;
+  }
+  SteadyStability s;
+  s.eigenvalues = d.eigenvalues;
+  s.rightmost = d.eigenvalues.front().real();
+  s.least_stable_mode.assign(d.least_stable_mode.data(),
+                             d.least_stable_mode.data() + d.least_stable_mode.size());
+  char buf[260];
+  std::snprintf(buf, sizeof buf,
+                "the %zu rightmost eigenvalues of the exact Jacobian (Davidson preconditioned by "
+                "I - J_p: %d right-hand sides, Ritz residual %.1e), %zu neutral mode(s) projected "
+                "out",
+                d.eigenvalues.size(), d.products, d.residual, neutral.size());
   s.note = buf;
   return s;
 }
@@ -297,7 +340,16 @@ class SteadySolver {
       } else {
         if (krylov_.shift() != 1.0 || r_.factorizations == 0)
           krylov_.factor(jp_, 1.0), ++r_.factorizations;
-        r_.stability = stability(krylov_, y_, gy_, neutral_basis(m_, y_));
+        const auto checked = Clock::now();
+        r_.stability = stability(krylov_, y_, gy_, neutral_basis(m_, y_), o_.stability_method);
+        r_.stability.wall_seconds = seconds_since(checked);
+        if (o_.progress) {
+          char line[120];
+          std::snprintf(line, sizeof line,
+                        "steady: stability check, rightmost eigenvalue %.3g, %.0f s",
+                        r_.stability.rightmost, r_.stability.wall_seconds);
+          o_.progress(line);
+        }
       }
     }
     r_.rhs_evaluations = m_.rhs_evaluations() - rhs_before_;
@@ -340,7 +392,10 @@ SteadyStability steady_stability(Dynamics& m, const std::vector<double>& y0,
   }
   KrylovStep k(g, m.state_size(), o.krylov_max);
   k.factor(jp, 1.0);
-  return stability(k, y, gy, neutral_basis(m, y));
+  const auto start = Clock::now();
+  s = stability(k, y, gy, neutral_basis(m, y), o.stability_method);
+  s.wall_seconds = seconds_since(start);
+  return s;
 }
 
 namespace {

@@ -21,9 +21,10 @@
 // with dtau / 4. In the circular 3D pore the rigid rotation about the axis is left out of
 // G and its phase pinned (Dynamics::neutral_modes; the discrete wall leaves a slow one).
 //
-// Newton does not care about stability. Stability: the dominant eigenvalues of the
-// linearised implicit Euler step (I - J)^-1 with the exact J (Spectra's Arnoldi over GMRES
-// solves); then a verification run (steady_drive).
+// Newton does not care about stability. Stability: the rightmost eigenvalues of the exact J
+// (Davidson, stability_davidson.hpp; or the dominant eigenvalues of the linearised implicit
+// Euler step (I - J)^-1 by Spectra's Arnoldi over GMRES solves); then a verification run
+// (steady_drive).
 
 #include <functional>
 #include <string>
@@ -34,6 +35,11 @@
 
 namespace capsule::common {
 
+/// How the stability check finds the rightmost eigenvalues of the exact Jacobian: Davidson
+/// (a few dozen right-hand sides; the Arnoldi when it does not converge) or only the Arnoldi
+/// over GMRES solves (about 25 right-hand sides per Arnoldi step, 100-150 steps at 3D level 3).
+enum class StabilityMethod { Davidson, Arnoldi };
+
 struct SteadySolveOptions {
   double tolerance = 1e-6;  // max |G| over the state components, in V (time stepping: 3e-4)
   int max_steps = 80;       // pseudo-time steps
@@ -42,6 +48,7 @@ struct SteadySolveOptions {
   double shift_min = 1e-2;  // preconditioner s >= shift_min (J_p may be singular)
   double forcing = 1e-2;    // GMRES: ||residual|| <= forcing ||G||
   int krylov_max = 60;
+  StabilityMethod stability_method = StabilityMethod::Davidson;
   std::function<void(const std::string&)> progress;
 };
 

@@ -1,7 +1,8 @@
 // `capsule run --steady` (common/steady_solve.hpp): the steady shape solved for directly must
 // be the one time stepping reaches (the t = 30 states of data/long_runs.csv), verified by its
 // stability check and verification run; an equilibrium time stepping leaves (the
-// axisymmetric branch just past its fold, Ca_max) must not be reported as the answer.
+// axisymmetric branch just past its fold, Ca_max) must not be reported as the answer. The
+// stability check's Davidson finds the rightmost eigenvalue the Arnoldi over GMRES solves does.
 
 #include <gtest/gtest.h>
 
@@ -79,6 +80,13 @@ TEST(SteadySolve, ThreeDFromTheAxisymmetricShapeEqualsTheLongRun) {
     EXPECT_NEAR(r.metrics.length / t.number("length", i), 1.0, 2e-3);
     EXPECT_NEAR(r.metrics.axial_length / t.number("axial_length", i), 1.0, 2e-3);
     EXPECT_NEAR(r.velocity / t.number("velocity", i), 1.0, 1e-4);
+    // The Davidson check (the default) against the Arnoldi over GMRES solves it replaced.
+    const common::SteadyStability& d = r.steady_solve->solve.stability;
+    const common::SteadyStability a =
+        threed::steady_stability(s, r.steady_solve->solve.state, common::StabilityMethod::Arnoldi);
+    EXPECT_EQ(d.note.find("the 2 rightmost eigenvalues of the exact Jacobian (Davidson"), 0u)
+        << d.note;
+    EXPECT_NEAR(d.rightmost, a.rightmost, 5e-3) << d.note << " / " << a.note;
   }
 }
 
@@ -116,7 +124,11 @@ TEST(SteadySolve, UnstableEquilibriumIsNotTheAnswer) {
   expect_verified(r);
   EXPECT_GT(std::abs(r.metrics.length - upper.length), 0.02);
   // The unstable equilibrium itself, checked directly.
-  EXPECT_GT(axisym::steady_stability(s, upper.state).rightmost, 0.05);
+  const common::SteadyStability d = axisym::steady_stability(s, upper.state);
+  EXPECT_GT(d.rightmost, 0.05);
+  EXPECT_NEAR(d.rightmost,
+              axisym::steady_stability(s, upper.state, common::StabilityMethod::Arnoldi).rightmost,
+              5e-3);
 
   const common::RunResult other = axisym::run(s);
   expect_verified(other);

@@ -327,4 +327,14 @@ common::SteadyBranch steady_branch(const common::Scene& s, const std::vector<dou
   return common::continue_steady_branch(dyn, y_start, s.ca, o);
 }
 
+common::SteadyStability steady_stability(const common::Scene& s, const std::vector<double>& y,
+                                         common::StabilityMethod method) {
+  omp_set_num_threads(s.threads);
+  Model model(model_options(s));
+  ThreeDDynamics dyn(model);
+  common::SteadySolveOptions o;
+  o.stability_method = method;
+  return common::steady_stability(dyn, y, o);
+}
+
 }  // namespace capsule::threed

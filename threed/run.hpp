@@ -9,6 +9,7 @@
 #include "common/run_result.hpp"
 #include "common/scene.hpp"
 #include "common/steady_branch.hpp"
+#include "common/steady_solve.hpp"
 #include "threed/model.hpp"
 
 namespace capsule::threed {
@@ -32,5 +33,10 @@ common::RunResult run(const common::Scene& s, const RunControl& control = {},
 /// s.ca (common/steady_branch.hpp), on s.threads threads.
 common::SteadyBranch steady_branch(const common::Scene& s, const std::vector<double>& y_start,
                                    const common::SteadyBranchOptions& o = {});
+
+/// The stability check of `--steady` at the steady state y of the pore scene s.
+common::SteadyStability steady_stability(
+    const common::Scene& s, const std::vector<double>& y,
+    common::StabilityMethod method = common::StabilityMethod::Davidson);
 
 }  // namespace capsule::threed
