@@ -54,7 +54,7 @@ struct FoldReport {
   double at_z = NAN;
 };
 
-/// The stability of a steady state: eigenvalues of J_p nearest zero (rightmost first).
+/// The stability of a steady state: the rightmost eigenvalues of the exact Jacobian (first).
 struct SteadyStability {
   std::vector<std::complex<double>> eigenvalues;
   double rightmost = NAN;                 // largest real part among them

@@ -1,7 +1,7 @@
 // The pointwise 3D kernels (STYLE rules 2 and 14): the Stokeslet J of eq. (2.11) obeys its
 // exact identities, its matrix and matrix-free forms agree, and the vectorised far-field
-// loop stokeslet_sum (AVX-512 when compiled for it, with a scalar tail) equals the pointwise
-// function summed in long double. The P2 tangents differentiate a quadratic map exactly.
+// loop stokeslet_sum (AVX-512 or AVX2 when compiled for it, with a scalar tail) equals the
+// pointwise function summed in long double. The P2 tangents differentiate a quadratic map exactly.
 
 #include <gtest/gtest.h>
 
@@ -59,6 +59,8 @@ TEST(Stokeslet, MatrixAndMatrixFreeFormsAgree) {
 TEST(Stokeslet, VectorisedSumEqualsPointwiseSum) {
 #if defined(__AVX512F__)
   RecordProperty("path", "AVX-512 loop + scalar tail");
+#elif defined(__AVX2__) && defined(__FMA__)
+  RecordProperty("path", "AVX2 loop + scalar tail");
 #else
   RecordProperty("path", "scalar loop");
 #endif

@@ -1,6 +1,6 @@
 #include "threed/single_layer.hpp"
 
-#if defined(__AVX512F__)
+#if defined(__AVX512F__) || (defined(__AVX2__) && defined(__FMA__))
 #include <immintrin.h>
 #endif
 
@@ -169,6 +169,38 @@ Eigen::Vector3d stokeslet_sum(const PointSources& src, double tx, double ty, dou
       az = _mm512_fmadd_pd(y, _mm512_fmadd_pd(rf, rz, gz), az);
     }
     ux = _mm512_reduce_add_pd(ax), uy = _mm512_reduce_add_pd(ay), uz = _mm512_reduce_add_pd(az);
+  }
+#elif defined(__AVX2__) && defined(__FMA__)
+  // Without AVX-512 (e.g. AMD EPYC before Zen 4) there is no double-precision estimate: the
+  // single-precision one (12 bits; r^2 is within float's range for any mesh in ell) and three
+  // Newton steps (12 -> 24 -> 48 -> full precision), four sources at a time.
+  {
+    const __m256d vtx = _mm256_set1_pd(tx), vty = _mm256_set1_pd(ty), vtz = _mm256_set1_pd(tz);
+    const __m256d half = _mm256_set1_pd(0.5), three_halves = _mm256_set1_pd(1.5);
+    __m256d ax = _mm256_setzero_pd(), ay = _mm256_setzero_pd(), az = _mm256_setzero_pd();
+    for (; s + 4 <= ns; s += 4) {
+      const __m256d rx = _mm256_sub_pd(_mm256_loadu_pd(sx + s), vtx);
+      const __m256d ry = _mm256_sub_pd(_mm256_loadu_pd(sy + s), vty);
+      const __m256d rz = _mm256_sub_pd(_mm256_loadu_pd(sz + s), vtz);
+      const __m256d r2 = _mm256_fmadd_pd(rx, rx, _mm256_fmadd_pd(ry, ry, _mm256_mul_pd(rz, rz)));
+      const __m256d hr2 = _mm256_mul_pd(half, r2);
+      __m256d y = _mm256_cvtps_pd(_mm_rsqrt_ps(_mm256_cvtpd_ps(r2)));
+      for (int k = 0; k < 3; ++k)
+        y = _mm256_mul_pd(y, _mm256_fnmadd_pd(hr2, _mm256_mul_pd(y, y), three_halves));
+      const __m256d gx = _mm256_loadu_pd(fx + s), gy = _mm256_loadu_pd(fy + s),
+                    gz = _mm256_loadu_pd(fz + s);
+      const __m256d rf =
+          _mm256_mul_pd(_mm256_fmadd_pd(rx, gx, _mm256_fmadd_pd(ry, gy, _mm256_mul_pd(rz, gz))),
+                        _mm256_mul_pd(y, y));
+      ax = _mm256_fmadd_pd(y, _mm256_fmadd_pd(rf, rx, gx), ax);
+      ay = _mm256_fmadd_pd(y, _mm256_fmadd_pd(rf, ry, gy), ay);
+      az = _mm256_fmadd_pd(y, _mm256_fmadd_pd(rf, rz, gz), az);
+    }
+    alignas(32) double lanes[3][4];
+    _mm256_store_pd(lanes[0], ax), _mm256_store_pd(lanes[1], ay), _mm256_store_pd(lanes[2], az);
+    ux = lanes[0][0] + lanes[0][1] + lanes[0][2] + lanes[0][3];
+    uy = lanes[1][0] + lanes[1][1] + lanes[1][2] + lanes[1][3];
+    uz = lanes[2][0] + lanes[2][1] + lanes[2][2] + lanes[2][3];
   }
 #endif
   for (; s < ns; ++s)
