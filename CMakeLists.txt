@@ -45,6 +45,7 @@ add_subdirectory(common)
 add_subdirectory(axisym)
 add_subdirectory(threed)
 add_subdirectory(compare)
+add_subdirectory(bench)
 
 if(CAPSULE_TESTS)
   enable_testing()

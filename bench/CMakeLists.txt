@@ -1,0 +1,8 @@
+# Standalone feasibility programs, not part of `capsule` (which links no GPL code).
+# hmatrix_feasibility: the 3D single layer as a hierarchical matrix (hmat-oss, GPL-2+), built
+# only where Debian's libhmat-oss-dev is installed.
+find_package(HMAT QUIET)
+if(HMAT_FOUND)
+  add_executable(hmatrix_feasibility hmatrix_feasibility.cpp)
+  target_link_libraries(hmatrix_feasibility PRIVATE capsule_threed HMAT::hmat)
+endif()
