@@ -184,6 +184,17 @@ class RunCommand final : public Subcommand {
                      !guessed ? "the axisymmetric steady solve failed: 3D starts from the "
                                 "initial shape"
                               : ("first guess: " + control.first_guess_name).c_str());
+    } else if (s.steady_solve && s.model == common::ModelKind::ThreeD && s.mesh >= 3 && !from) {
+      // Grid sequencing: level 3 time-steps 4-5 s per BDF step, level 2 a tenth of it.
+      if (!s.quiet) std::fprintf(stderr, "first guess: the steady solve at level %d\n", s.mesh - 1);
+      const FirstGuess g = coarse_first_guess(s, control.progress);
+      control.first_guess = g.state;
+      control.first_guess_name = g.name;
+      if (!s.quiet)
+        std::fprintf(stderr, "%s\n",
+                     g.state.empty() ? "the coarser level did not end steady: the solve starts "
+                                       "from the time-stepped state"
+                                     : ("first guess: " + g.name).c_str());
     }
     common::RunResult r = s.model == common::ModelKind::ThreeD ? threed::run(s, control, from)
                                                                : axisym::run(s, control, from);

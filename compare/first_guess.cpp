@@ -6,6 +6,7 @@
 
 #include "axisym/run.hpp"
 #include "threed/mesh.hpp"
+#include "threed/run.hpp"
 
 namespace capsule::compare {
 
@@ -52,6 +53,61 @@ bool use_axisym_first_guess(const common::Scene& s, common::RunControl& c) {
   c.first_guess = g.state;
   c.first_guess_name = g.state.empty() ? "" : g.name;
   return !g.state.empty();
+}
+
+std::vector<double> refine_shape(int coarse, int fine, double a,
+                                 const std::vector<double>& x_coarse) {
+  const threed::SurfaceMesh c = threed::icosphere(coarse, a), f = threed::icosphere(fine, a);
+  std::vector<double> x(3 * static_cast<std::size_t>(f.nodes()));
+  for (int i = 0; i < f.nodes(); ++i) {
+    const Eigen::Vector3d p = f.x.row(i).transpose();
+    // The element whose flat corner triangle the ray through p crosses (barycentric xi, eta
+    // of the crossing); the P2 map of the reference sphere differs from that flat one by
+    // O(h^2), which the steady solve takes out.
+    for (int e = 0; e < c.elements(); ++e) {
+      const auto& t = c.tri[e];
+      const Eigen::Vector3d o = c.x.row(t[0]).transpose();
+      Eigen::Matrix3d m;
+      m << c.x.row(t[1]).transpose() - o, c.x.row(t[2]).transpose() - o, -p;
+      const Eigen::Vector3d s = m.partialPivLu().solve(-o);
+      const double tol = 1e-9;
+      // (Written so that a ray parallel to the triangle, a NaN solution, is no crossing.)
+      if (!(s.z() > 0 && s.x() >= -tol && s.y() >= -tol && s.x() + s.y() <= 1 + tol)) continue;
+      const threed::P2Basis b = threed::p2_basis(s.x(), s.y());
+      for (int k = 0; k < 3; ++k) {
+        double v = 0;
+        for (int l = 0; l < 6; ++l) v += b.n[l] * x_coarse[3 * t[l] + k];
+        x[3 * i + k] = v;
+      }
+      break;
+    }
+  }
+  return x;
+}
+
+FirstGuess coarse_first_guess(const common::Scene& s,
+                              const std::function<void(const std::string&)>& progress) {
+  FirstGuess g;
+  common::Scene c = s;
+  c.mesh = s.mesh - 1;
+  c.wall_mesh = 0.0;
+  c.steady_solve = true;
+  c.quiet = !progress;
+  common::RunControl control;
+  if (progress)
+    control.progress = [&](const std::string& line) {
+      progress("level " + std::to_string(c.mesh) + ": " + line);
+    };
+  const common::RunResult r = threed::run(c, control);
+  g.wall_seconds = r.wall_seconds;
+  if (r.outcome != common::Outcome::Steady) return g;
+  g.state = refine_shape(c.mesh, s.mesh, s.size_ratio, r.state);
+  char name[160];
+  std::snprintf(name, sizeof name,
+                "the verified steady shape of level %d (%.0f s) interpolated onto level %d", c.mesh,
+                r.wall_seconds, s.mesh);
+  g.name = name;
+  return g;
 }
 
 }  // namespace capsule::compare

@@ -1,7 +1,10 @@
 #pragma once
 // First guesses of the 3D steady solve (DESIGN section 12): in the circular pore the
-// axisymmetric steady shape, mapped onto the 3D mesh material point by material point.
+// axisymmetric steady shape, mapped onto the 3D mesh material point by material point;
+// elsewhere, from level 3 on, the steady shape one level coarser interpolated onto the mesh
+// (grid sequencing: the transient is time-stepped where it is cheap).
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -26,5 +29,17 @@ FirstGuess axisym_first_guess(const common::Scene& s);
 /// In the circular pore, the axisymmetric first guess into c (first_guess and its name);
 /// false when there is none (square pore, or the axisymmetric solve did not end steady).
 bool use_axisym_first_guess(const common::Scene& s, common::RunControl& c);
+
+/// The shape x_coarse of the capsule mesh of level `coarse` (radius a) interpolated onto the
+/// mesh of level `fine`: each fine node, on the reference sphere, is placed where the coarse
+/// P2 element it lies in (along its radius) puts that reference point.
+std::vector<double> refine_shape(int coarse, int fine, double a,
+                                 const std::vector<double>& x_coarse);
+
+/// The verified steady shape of s at level s.mesh - 1 (its own `--steady` run, the wall mesh
+/// of that level) refined onto level s.mesh; empty state when that run does not end steady.
+/// Its progress lines, prefixed by the level, go to `progress` if given.
+FirstGuess coarse_first_guess(const common::Scene& s,
+                              const std::function<void(const std::string&)>& progress = {});
 
 }  // namespace capsule::compare
