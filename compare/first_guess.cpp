@@ -61,6 +61,7 @@ std::vector<double> refine_shape(int coarse, int fine, double a,
   std::vector<double> x(3 * static_cast<std::size_t>(f.nodes()));
   for (int i = 0; i < f.nodes(); ++i) {
     const Eigen::Vector3d p = f.x.row(i).transpose();
+    bool found = false;
     // The element whose flat corner triangle the ray through p crosses (barycentric xi, eta
     // of the crossing); the P2 map of the reference sphere differs from that flat one by
     // O(h^2), which the steady solve takes out.
@@ -79,8 +80,11 @@ std::vector<double> refine_shape(int coarse, int fine, double a,
         for (int l = 0; l < 6; ++l) v += b.n[l] * x_coarse[3 * t[l] + k];
         x[3 * i + k] = v;
       }
+      found = true;
       break;
     }
+    // A node no element covers would sit at the origin: no guess rather than a wrong one.
+    if (!found) return {};
   }
   return x;
 }
@@ -102,6 +106,7 @@ FirstGuess coarse_first_guess(const common::Scene& s,
   g.wall_seconds = r.wall_seconds;
   if (r.outcome != common::Outcome::Steady) return g;
   g.state = refine_shape(c.mesh, s.mesh, s.size_ratio, r.state);
+  if (g.state.empty()) return g;
   char name[160];
   std::snprintf(name, sizeof name,
                 "the verified steady shape of level %d (%.0f s) interpolated onto level %d", c.mesh,

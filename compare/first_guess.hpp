@@ -32,7 +32,8 @@ bool use_axisym_first_guess(const common::Scene& s, common::RunControl& c);
 
 /// The shape x_coarse of the capsule mesh of level `coarse` (radius a) interpolated onto the
 /// mesh of level `fine`: each fine node, on the reference sphere, is placed where the coarse
-/// P2 element it lies in (along its radius) puts that reference point.
+/// P2 element it lies in (along its radius) puts that reference point. Empty if a fine node
+/// lies in no coarse element (not seen: the corner triangles close the sphere).
 std::vector<double> refine_shape(int coarse, int fine, double a,
                                  const std::vector<double>& x_coarse);
 
