@@ -32,6 +32,11 @@ find_package(nlohmann_json 3.11 REQUIRED)
 find_package(CLI11 2.1 REQUIRED)
 find_package(tomlplusplus 3 REQUIRED)
 find_package(OpenMP REQUIRED)
+# OpenBLAS's LAPACK factors the large dense matrices of the 3D model (common/dense_lu.hpp)
+# 2.3 times faster than Eigen; without it Eigen's LU is used. Only OpenBLAS: the reference
+# LAPACK that Debian installs by default is slower than Eigen.
+set(BLA_VENDOR OpenBLAS)
+find_package(LAPACK)
 
 # Version string for summary.json: git describe when available.
 execute_process(COMMAND git describe --always --dirty --tags

@@ -1,5 +1,7 @@
 #include "common/driver.hpp"
 
+#include "common/dense_lu.hpp"
+
 #include <arkode/arkode_erkstep.h>
 #include <cvode/cvode.h>
 #include <nvector/nvector_serial.h>
@@ -72,30 +74,31 @@ void keep_message(int, const char*, const char*, char* msg, void* data) {
   *static_cast<std::string*>(data) = msg;
 }
 
-// A direct SUNLinearSolver on Eigen's blocked, multithreaded partial-pivoting LU: SUNDIALS'
+// A direct SUNLinearSolver on a blocked, multithreaded partial-pivoting LU (DenseLu): SUNDIALS'
 // own dense LU is unblocked, and at 3 x 642 unknowns (3D level 2) it dominated the run.
-struct EigenLu {
-  Eigen::PartialPivLU<Eigen::MatrixXd> lu;
+struct BlockedLuContent {
+  DenseLu lu;
 };
-SUNLinearSolver eigen_lu_solver(SUNContext ctx) {
+SUNLinearSolver blocked_lu_solver(SUNContext ctx) {
   SUNLinearSolver ls = SUNLinSolNewEmpty(ctx);
-  ls->content = new EigenLu;
+  ls->content = new BlockedLuContent;
   ls->ops->gettype = [](SUNLinearSolver) { return SUNLINEARSOLVER_DIRECT; };
   ls->ops->setup = [](SUNLinearSolver s, SUNMatrix a) -> int {
     const auto n = static_cast<Eigen::Index>(SUNDenseMatrix_Rows(a));
-    static_cast<EigenLu*>(s->content)
-        ->lu.compute(Eigen::Map<const Eigen::MatrixXd>(SUNDenseMatrix_Data(a), n, n));
+    static_cast<BlockedLuContent*>(s->content)
+        ->lu.compute(
+            Eigen::MatrixXd(Eigen::Map<const Eigen::MatrixXd>(SUNDenseMatrix_Data(a), n, n)));
     return 0;
   };
   ls->ops->solve = [](SUNLinearSolver s, SUNMatrix, N_Vector x, N_Vector b, sunrealtype) -> int {
     const auto n = static_cast<Eigen::Index>(N_VGetLength(b));
     Eigen::Map<Eigen::VectorXd>(N_VGetArrayPointer(x), n) =
-        static_cast<EigenLu*>(s->content)
+        static_cast<BlockedLuContent*>(s->content)
             ->lu.solve(Eigen::Map<const Eigen::VectorXd>(N_VGetArrayPointer(b), n));
     return 0;
   };
   ls->ops->free = [](SUNLinearSolver s) -> int {
-    delete static_cast<EigenLu*>(s->content);
+    delete static_cast<BlockedLuContent*>(s->content);
     s->content = nullptr;
     SUNLinSolFreeEmpty(s);
     return 0;
@@ -124,8 +127,8 @@ class Integrator {
       CVodeSetMaxNumSteps(cvode_, how.max_steps);
       CVodeSetErrHandlerFn(cvode_, keep_message, &message_);
       jac_ = SUNDenseMatrix(n, n, ctx_);
-      ls_ = how.linear_solver == LinearSolver::EigenLu ? eigen_lu_solver(ctx_)
-                                                       : SUNLinSol_Dense(y_, jac_, ctx_);
+      ls_ = how.linear_solver == LinearSolver::BlockedLu ? blocked_lu_solver(ctx_)
+                                                         : SUNLinSol_Dense(y_, jac_, ctx_);
       CVodeSetLinearSolver(cvode_, ls_, jac_);
       if (how.model_jacobian) CVodeSetJacFn(cvode_, jacobian_callback);
       if (first_step > 0) CVodeSetInitStep(cvode_, first_step);

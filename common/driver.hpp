@@ -73,7 +73,7 @@ class Dynamics {
 };
 
 enum class Stepper { Bdf, ExplicitAdaptive, ExplicitFixed };
-enum class LinearSolver { SundialsDense, EigenLu };
+enum class LinearSolver { SundialsDense, BlockedLu };
 
 /// How to integrate: set by the model's run function from the scene.
 struct Integration {

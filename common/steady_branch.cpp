@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "common/dense_lu.hpp"
 #include "common/steady_residual.hpp"
 #include "common/steady_solve.hpp"
 
@@ -165,7 +166,7 @@ class BorderedNewton {
   SUNContext ctx_ = nullptr;
   N_Vector x_ = nullptr, b_ = nullptr;
   SUNLinearSolver ls_ = nullptr;
-  Eigen::PartialPivLU<Eigen::MatrixXd> lu_;
+  DenseLu lu_;
   VectorXd gc_, agc_, row_, fu_, fn_, fh_, un_, du_;
   const VectorXd* u_ = nullptr;
   bool eval_failed_ = false;

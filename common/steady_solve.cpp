@@ -1,5 +1,6 @@
 #include "common/steady_solve.hpp"
 
+#include "common/dense_lu.hpp"
 #include "common/stability_davidson.hpp"
 #include "common/steady_residual.hpp"
 
@@ -52,7 +53,7 @@ class KrylovStep {
   void factor(const Eigen::MatrixXd& jp, double shift) {
     Eigen::MatrixXd p = -jp;
     p.diagonal().array() += shift;
-    lu_.compute(p);
+    lu_.compute(std::move(p));
     shift_ = shift;
   }
   double shift() const { return shift_; }
@@ -102,7 +103,7 @@ class KrylovStep {
   SUNContext ctx_ = nullptr;
   N_Vector x_ = nullptr, b_ = nullptr;
   SUNLinearSolver ls_ = nullptr;
-  Eigen::PartialPivLU<Eigen::MatrixXd> lu_;
+  DenseLu lu_;
   double shift_ = 0;
   const VectorXd* y_ = nullptr;
   const VectorXd* g0_ = nullptr;

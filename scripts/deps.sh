@@ -9,5 +9,5 @@ DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recomme
   libeigen3-dev libspectra-dev libboost-math-dev libsundials-dev \
   libhdf5-dev hdf5-tools \
   libgtest-dev libgmock-dev libbenchmark-dev \
-  gnuplot-nox slurm-wlm munge libhmat-oss-dev \
+  gnuplot-nox slurm-wlm munge libhmat-oss-dev libopenblas-openmp-dev \
   libcli11-dev nlohmann-json3-dev libfmt-dev libtomlplusplus-dev libspdlog-dev >/dev/null

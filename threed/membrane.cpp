@@ -153,7 +153,16 @@ Eigen::SparseMatrix<double> MembraneFE::force_jacobian(const Points& x) const {
 
 Eigen::MatrixXd MembraneFE::mass_solve(const Points& x, const Eigen::MatrixXd& b) const {
   load(x);  // factorises the mass matrix of x
-  return mass_solver_.solve(b);
+  // The columns are independent and the factor is only read: blocks of columns on the
+  // OpenMP threads (the Jacobian's 3 x 7686 columns at level 3: 8.1 s on one thread).
+  const int nc = static_cast<int>(b.cols()), block = 64;
+  Eigen::MatrixXd out(b.rows(), b.cols());
+#pragma omp parallel for schedule(dynamic, 1)
+  for (int c0 = 0; c0 < nc; c0 += block) {
+    const int w = std::min(block, nc - c0);
+    out.middleCols(c0, w) = mass_solver_.solve(b.middleCols(c0, w));
+  }
+  return out;
 }
 
 Eigen::MatrixXd MembraneFE::load_jacobian(const Points& x) const {

@@ -55,7 +55,7 @@ common::IntegrationDefaults integration_defaults(int mesh_level) {
           default_restart_steps(mesh_level),
           10000000,
           1000000,
-          common::LinearSolver::EigenLu};
+          common::LinearSolver::BlockedLu};
 }
 
 namespace {

@@ -1,0 +1,38 @@
+#pragma once
+// Partial-pivoting LU of the large dense matrices of the 3D model: the wall self-block of
+// eq. (2.15) (3 x 3825 unknowns at level 3) and the approximate Newton Jacobians (3 x 2562).
+//
+// LAPACK's dgetrf/dgetrs where the build found OpenBLAS (CAPSULE_HAVE_LAPACK), Eigen's
+// PartialPivLU otherwise. Measured on 2 cores (AMD EPYC, AVX2), n = 7686: Eigen 10.8 s,
+// OpenBLAS 4.8 s; the factorizations were a quarter of a level-3 steady solve.
+
+#include <Eigen/Dense>
+#include <vector>
+
+namespace capsule::common {
+
+class DenseLu {
+ public:
+  DenseLu() = default;
+  explicit DenseLu(Eigen::MatrixXd a) { compute(std::move(a)); }
+  /// Factors a (square); takes it by value so that a caller can hand over a temporary
+  /// without a second n x n copy (the wall block is 1 GB at level 3).
+  void compute(Eigen::MatrixXd a);
+  /// A^-1 b.
+  Eigen::VectorXd solve(const Eigen::Ref<const Eigen::VectorXd>& b) const;
+  /// A^-1 B for several right-hand sides (the columns of B).
+  Eigen::MatrixXd solve_columns(const Eigen::MatrixXd& b) const;
+  Eigen::Index rows() const { return n_; }
+  /// Which implementation factors: "LAPACK (OpenBLAS)" or "Eigen".
+  static const char* backend();
+
+ private:
+  // The same members whichever backend (the macro is private to common/, the layout is not):
+  // the packed factors L\U and the row permutation (LAPACK's 1-based row swaps, or Eigen's
+  // permutation indices).
+  Eigen::Index n_ = 0;
+  Eigen::MatrixXd lu_;
+  std::vector<int> pivots_;
+};
+
+}  // namespace capsule::common

@@ -1,0 +1,55 @@
+// The dense LU of the 3D model's large matrices (common/dense_lu.hpp), whichever backend the
+// build found: solves to the accuracy its condition number allows, several right-hand sides
+// at once, and keeps the row pivoting (a matrix that needs it).
+#include "common/dense_lu.hpp"
+
+#include <gtest/gtest.h>
+
+using capsule::common::DenseLu;
+
+namespace {
+
+// A = Q1 diag(s) Q2 with singular values from 1 to 1 / cond: a known condition number.
+Eigen::MatrixXd conditioned(int n, double cond) {
+  std::srand(7);
+  const Eigen::HouseholderQR<Eigen::MatrixXd> q1(Eigen::MatrixXd::Random(n, n)),
+      q2(Eigen::MatrixXd::Random(n, n));
+  Eigen::VectorXd s(n);
+  for (int i = 0; i < n; ++i) s[i] = std::pow(cond, -static_cast<double>(i) / (n - 1));
+  const Eigen::MatrixXd u = q1.householderQ(), v = q2.householderQ();
+  return u * s.asDiagonal() * v.transpose();
+}
+
+}  // namespace
+
+TEST(DenseLu, SolvesToTheAccuracyOfTheConditionNumber) {
+  for (const double cond : {1e2, 1e8}) {
+    const Eigen::MatrixXd a = conditioned(400, cond);
+    const Eigen::VectorXd x = Eigen::VectorXd::LinSpaced(400, -1.0, 2.0);
+    const DenseLu lu(a);
+    const double err = (lu.solve(a * x) - x).norm() / x.norm();
+    // Backward stable: forward error about cond * eps (a factor 100 for the growth).
+    EXPECT_LT(err, 100.0 * cond * 2.2e-16) << "cond " << cond << ", " << DenseLu::backend();
+    EXPECT_GT(err, 0.0);  // not a copy of x: the solve ran
+  }
+}
+
+TEST(DenseLu, SeveralRightHandSidesAtOnceEqualOneByOne) {
+  const Eigen::MatrixXd a = conditioned(120, 1e3);
+  const Eigen::MatrixXd b = Eigen::MatrixXd::Random(120, 5);
+  const DenseLu lu(a);
+  const Eigen::MatrixXd x = lu.solve_columns(b);
+  for (int j = 0; j < 5; ++j)
+    EXPECT_LT((x.col(j) - lu.solve(b.col(j))).norm() / x.col(j).norm(), 1e-13);
+  EXPECT_LT((a * x - b).norm() / b.norm(), 1e-12);
+}
+
+TEST(DenseLu, PivotsRows) {
+  // A zero leading pivot: without row exchanges the factorization breaks down.
+  Eigen::MatrixXd a(3, 3);
+  a << 0, 2, 1, 1, 1, 0, 3, 0, 1;
+  const Eigen::Vector3d x(1, -2, 3);
+  const DenseLu lu(a);
+  EXPECT_LT((lu.solve(a * x) - x).norm(), 1e-14);
+  EXPECT_EQ(lu.rows(), 3);
+}
