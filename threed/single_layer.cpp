@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "common/quadrature.hpp"
+#include "threed/near_grid.hpp"
 #include "threed/stokeslet.hpp"
 
 namespace capsule::threed {
@@ -236,22 +237,29 @@ Points evaluate(const SurfaceMesh& m, const Points& x, const Points& q, const Po
     for (int e = 0; e < ne; ++e)
       for (int l = 0; l < 6; ++l) incident[m.tri[e][l]].push_back({e, l});
 
+  std::vector<Eigen::Vector3d> centres(ne);
+  std::vector<double> reach(ne);
+  for (int e = 0; e < ne; ++e) centres[e] = els[e].centre, reach[e] = o.near_factor * els[e].radius;
+  const NearGrid grid(centres, reach);
+
   Points u(nt, 3);
 #pragma omp parallel for schedule(dynamic, 16)
   for (int i = 0; i < nt; ++i) {
     const double tx = targets(i, 0), ty = targets(i, 1), tz = targets(i, 2);
-    std::vector<char> special(ne, 0);
-    if (at_nodes)
-      for (const auto& [e, l] : incident[i]) special[e] = 1;
     const Eigen::Vector3d t(tx, ty, tz);
-    for (int e = 0; e < ne; ++e)
-      if (!special[e] && (els[e].centre - t).norm() < o.near_factor * els[e].radius) special[e] = 2;
+    // The special elements, ascending: those holding the target node, and the near ones.
+    std::vector<int> special;
+    grid.near(t, special);
+    if (at_nodes) {
+      for (const auto& [e, l] : incident[i]) special.push_back(e);
+      std::sort(special.begin(), special.end());
+      special.erase(std::unique(special.begin(), special.end()), special.end());
+    }
     // Every far-field sample, no branches; the special elements' share is taken back out
     // below and replaced by their accurate integral.
     const Eigen::Vector3d far_sum = stokeslet_sum(src, tx, ty, tz);
     Eigen::Vector3d acc = far_sum;
-    for (int e = 0; e < ne; ++e) {
-      if (!special[e]) continue;
+    for (const int e : special) {
       for (int k = 0; k < nk; ++k) {
         const int s = e * nk + k;
         Eigen::Vector3d far = Eigen::Vector3d::Zero();
@@ -260,7 +268,7 @@ Points evaluate(const SurfaceMesh& m, const Points& x, const Points& q, const Po
         acc -= far;
       }
       int local = -1;
-      if (special[e] == 1)
+      if (at_nodes)
         for (const auto& [ee, l] : incident[i])
           if (ee == e) local = l;
       VelocitySink sink{t};

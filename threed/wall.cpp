@@ -6,6 +6,7 @@
 
 #include "common/pore_flow.hpp"
 #include "common/quadrature.hpp"
+#include "threed/near_grid.hpp"
 #include "threed/stokeslet.hpp"
 
 namespace capsule::threed {
@@ -211,17 +212,24 @@ Points flat_single_layer(const FlatMesh& m, const Points& f, const Points& targe
   const std::vector<FlatElement> els = flat_elements(m);
   const PointSources src = flat_sources(m, f);
   const int nk = common::dunavant(5).size(), nt = static_cast<int>(targets.rows());
+  std::vector<Eigen::Vector3d> centres(els.size());
+  std::vector<double> reach(els.size());
+  for (std::size_t e = 0; e < els.size(); ++e)
+    centres[e] = els[e].centre, reach[e] = kFar * els[e].size;
+  // An element holding the target vertex (self) is within kFar sizes of it: near as well.
+  const NearGrid grid(centres, reach);
   Points u(nt, 3);
 #pragma omp parallel for schedule(dynamic, 8)
   for (int i = 0; i < nt; ++i) {
     const Eigen::Vector3d t = targets.row(i).transpose();
     Eigen::Vector3d acc = stokeslet_sum(src, t.x(), t.y(), t.z());
-    for (int e = 0; e < m.elements(); ++e) {
+    std::vector<int> near;
+    grid.near(t, near);
+    for (const int e : near) {
       int vertex = -1;
       if (self)
         for (int k = 0; k < 3; ++k)
           if (m.tri[e][k] == i) vertex = k;
-      if (vertex < 0 && (els[e].centre - t).norm() > kFar * els[e].size) continue;
       for (int k = 0; k < nk; ++k) {  // take the far-field share of this element back out
         const int s = e * nk + k;
         Eigen::Vector3d far = Eigen::Vector3d::Zero();
