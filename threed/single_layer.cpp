@@ -78,14 +78,25 @@ struct BlockSink {
 
 using Vec2 = Eigen::Vector2d;
 
-// Adaptive subdivision of the reference sub-triangle (a, b, c) of an element.
+// The position alone at reference point (xi, eta): the subdivision tests need no density
+// or area element (the same sum as sample's, so the same decisions to the last bit).
+Eigen::Vector3d position(const Element& el, double xi, double eta) {
+  const P2Basis b = p2_basis(xi, eta);
+  Eigen::Vector3d y = Eigen::Vector3d::Zero();
+  for (int i = 0; i < 6; ++i) y += b.n[i] * el.x[i];
+  return y;
+}
+
+// Adaptive subdivision of the reference sub-triangle (a, b, c) of an element, whose corners
+// lie at ya, yb, yc: each level computes only its three new mid-edge positions (the full
+// samples of every piece's corners were a third of the near-singular quadrature).
 template <class Sink>
 void adaptive(const Element& el, const Eigen::Vector3d& target, const Vec2& a, const Vec2& b,
-              const Vec2& c, double area, int depth, const common::TriangleRule& rule, Sink& u) {
-  const Sample sa = sample(el, a.x(), a.y()), sb = sample(el, b.x(), b.y()),
-               sc = sample(el, c.x(), c.y());
-  const Eigen::Vector3d centre = (sa.y + sb.y + sc.y) / 3.0;
-  const double size = std::max({(sa.y - sb.y).norm(), (sb.y - sc.y).norm(), (sc.y - sa.y).norm()});
+              const Vec2& c, const Eigen::Vector3d& ya, const Eigen::Vector3d& yb,
+              const Eigen::Vector3d& yc, double area, int depth, const common::TriangleRule& rule,
+              Sink& u) {
+  const Eigen::Vector3d centre = (ya + yb + yc) / 3.0;
+  const double size = std::max({(ya - yb).norm(), (yb - yc).norm(), (yc - ya).norm()});
   const double dist = (centre - target).norm();
   if (dist > 1.5 * size || depth >= 7) {
     for (int k = 0; k < rule.size(); ++k) {
@@ -95,9 +106,12 @@ void adaptive(const Element& el, const Eigen::Vector3d& target, const Vec2& a, c
     return;
   }
   const Vec2 ab = 0.5 * (a + b), bc = 0.5 * (b + c), ca = 0.5 * (c + a);
-  for (const auto& [p, q, r] : {std::tuple{a, ab, ca}, std::tuple{ab, b, bc}, std::tuple{ca, bc, c},
-                                std::tuple{ab, bc, ca}})
-    adaptive(el, target, p, q, r, 0.25 * area, depth + 1, rule, u);
+  const Eigen::Vector3d yab = position(el, ab.x(), ab.y()), ybc = position(el, bc.x(), bc.y()),
+                        yca = position(el, ca.x(), ca.y());
+  adaptive(el, target, a, ab, ca, ya, yab, yca, 0.25 * area, depth + 1, rule, u);
+  adaptive(el, target, ab, b, bc, yab, yb, ybc, 0.25 * area, depth + 1, rule, u);
+  adaptive(el, target, ca, bc, c, yca, ybc, yc, 0.25 * area, depth + 1, rule, u);
+  adaptive(el, target, ab, bc, ca, yab, ybc, yca, 0.25 * area, depth + 1, rule, u);
 }
 
 // Duffy rule on the sub-triangle (p, a, b) of the reference triangle, singular at p.
@@ -121,7 +135,8 @@ template <class Sink>
 void accurate(const Element& el, const Eigen::Vector3d& target, int local,
               const SingleLayerOptions& o, const common::TriangleRule& rule, Sink& u) {
   if (local < 0) {
-    adaptive(el, target, kVertex[0], kVertex[1], kVertex[2], 0.5, 0, rule, u);
+    adaptive(el, target, kVertex[0], kVertex[1], kVertex[2], el.x[0], el.x[1], el.x[2], 0.5, 0,
+             rule, u);
     return;
   }
   const Vec2 p(kP2Nodes[local][0], kP2Nodes[local][1]);
