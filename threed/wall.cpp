@@ -146,6 +146,10 @@ std::vector<FlatElement> flat_elements(const FlatMesh& m) {
 // Far: the target is more than this many element sizes from the centre, where the adaptive
 // rule of integrate_flat would not subdivide either (so matrix and operator agree).
 constexpr double kFar = 1.5;
+// Far from every target: kFarSizes element sizes from their bounding box, where the
+// degree-kFarDegree rule is as good as degree 5 to about 1e-9 (flat_single_layer).
+constexpr double kFarSizes = 4.0;
+constexpr int kFarDegree = 2;
 
 }  // namespace
 
@@ -189,9 +193,14 @@ FlatMesh exit_section(const WallOptions& o) {
 }
 
 PointSources flat_sources(const FlatMesh& m, const Points& f) {
-  const common::TriangleRule& rule = common::dunavant(5);
+  return flat_sources(m, f, std::vector<char>(m.tri.size(), 0));
+}
+
+PointSources flat_sources(const FlatMesh& m, const Points& f, const std::vector<char>& coarse) {
   PointSources s;
-  for (const auto& t : m.tri) {
+  for (std::size_t e = 0; e < m.tri.size(); ++e) {
+    const auto& t = m.tri[e];
+    const common::TriangleRule& rule = common::dunavant(coarse[e] ? kFarDegree : 5);
     const Eigen::Vector3d a = m.x.row(t[0]).transpose(), b = m.x.row(t[1]).transpose(),
                           c = m.x.row(t[2]).transpose();
     const double area2 = ((b - a).cross(c - a)).norm();
@@ -210,13 +219,29 @@ PointSources flat_sources(const FlatMesh& m, const Points& f) {
 
 Points flat_single_layer(const FlatMesh& m, const Points& f, const Points& targets, bool self) {
   const std::vector<FlatElement> els = flat_elements(m);
-  const PointSources src = flat_sources(m, f);
-  const int nk = common::dunavant(5).size(), nt = static_cast<int>(targets.rows());
+  // Elements at least kFarSizes of their size from the targets' bounding box take the
+  // degree-2 rule (3 points instead of 7): the wall beyond the capsule's ends, 33 % of the
+  // wall's far-field samples at level 3, for a change of 1.5e-9 of the wall's share of the
+  // capsule velocity (2.3e-8 at level 2; degree 2 at 3 sizes: 3.2e-8, degree 1 at 6: 3e-6).
+  const Eigen::Vector3d lo = targets.colwise().minCoeff().transpose(),
+                        hi = targets.colwise().maxCoeff().transpose();
+  const bool bounded = !self && targets.allFinite();
+  std::vector<char> coarse(els.size(), 0);
+  std::vector<int> first(els.size() + 1, 0);  // each element's first sample in the sources
+  const int nk = common::dunavant(5).size(), nk_far = common::dunavant(kFarDegree).size();
+  for (std::size_t e = 0; e < els.size(); ++e) {
+    const Eigen::Vector3d gap = els[e].centre.cwiseMax(lo).cwiseMin(hi) - els[e].centre;
+    coarse[e] = bounded && gap.norm() > kFarSizes * els[e].size;
+    first[e + 1] = first[e] + (coarse[e] ? nk_far : nk);
+  }
+  const PointSources src = flat_sources(m, f, coarse);
+  const int nt = static_cast<int>(targets.rows());
   std::vector<Eigen::Vector3d> centres(els.size());
   std::vector<double> reach(els.size());
   for (std::size_t e = 0; e < els.size(); ++e)
     centres[e] = els[e].centre, reach[e] = kFar * els[e].size;
-  // An element holding the target vertex (self) is within kFar sizes of it: near as well.
+  // An element holding the target vertex (self) is within kFar sizes of it: near as well;
+  // a coarse element is near no target.
   const NearGrid grid(centres, reach);
   Points u(nt, 3);
 #pragma omp parallel for schedule(dynamic, 8)
@@ -230,8 +255,7 @@ Points flat_single_layer(const FlatMesh& m, const Points& f, const Points& targe
       if (self)
         for (int k = 0; k < 3; ++k)
           if (m.tri[e][k] == i) vertex = k;
-      for (int k = 0; k < nk; ++k) {  // take the far-field share of this element back out
-        const int s = e * nk + k;
+      for (int s = first[e]; s < first[e + 1]; ++s) {  // take its far-field share back out
         Eigen::Vector3d far = Eigen::Vector3d::Zero();
         stokeslet_add(src.x[s] - t.x(), src.y[s] - t.y(), src.z[s] - t.z(), src.fx[s], src.fy[s],
                       src.fz[s], 1.0, far.x(), far.y(), far.z());

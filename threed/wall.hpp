@@ -37,6 +37,8 @@ FlatMesh exit_section(const WallOptions& o);
 /// Sources (quadrature points of every element, weighted by area and the P1 density f) of a
 /// flat mesh, for stokeslet_sum.
 PointSources flat_sources(const FlatMesh& m, const Points& f);
+/// The same with the degree-2 rule on the elements marked coarse (far from every target).
+PointSources flat_sources(const FlatMesh& m, const Points& f, const std::vector<char>& coarse);
 
 /// u_i = int_W J(y - t_i) . f(y) dS(y) at targets, f nodal (P1); `self` when the targets
 /// are the mesh nodes themselves (singular elements by a Duffy rule at the vertex).
