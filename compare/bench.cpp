@@ -9,6 +9,7 @@
 #include "axisym/model.hpp"
 #include "axisym/ring_kernel.hpp"
 #include "axisym/run.hpp"
+#include "common/dense_lu.hpp"
 #include "common/scene.hpp"
 #include "compare/commands.hpp"
 #include "threed/model.hpp"
@@ -56,7 +57,8 @@ double peak_flops(int cores) {
 // The pore right-hand side split into its parts, the implicit step's Jacobian and LU, and
 // the mean BDF step of the reference case's start (t in [0, 0.2]), on 2 threads.
 void bench_threed_pore(bool quick) {
-  std::printf("\n3D pore, reference case a/R = 1.1, Ca = 0.05, 2 threads (times in ms)\n");
+  std::printf("\n3D pore, reference case a/R = 1.1, Ca = 0.05, 2 threads (times in ms; LU by %s)\n",
+              common::DenseLu::backend());
   std::printf("  %5s %6s %6s %9s %9s %9s %9s %9s %9s %9s %9s\n", "level", "nodes", "wall",
               "membrane", "assembly", "wall_sol", "capsule", "rhs", "jacobian", "lu", "step");
   omp_set_num_threads(2);
@@ -78,7 +80,7 @@ void bench_threed_pore(bool quick) {
     const Eigen::MatrixXd j = m.jacobian(x);
     const double jac_ms = 1e3 * seconds_since(t0);
     t0 = clock_type::now();
-    const Eigen::PartialPivLU<Eigen::MatrixXd> lu(j);
+    const common::DenseLu lu(j);
     const double lu_ms = 1e3 * seconds_since(t0);
     // Mean adaptive BDF step of the start (Jacobians and LUs included), set-up excluded.
     s.t_end = level == 2 ? 0.2 : 0.005;
