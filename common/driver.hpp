@@ -110,6 +110,10 @@ struct RunControl {
   /// it is (e.g. the axisymmetric steady shape mapped onto the 3D mesh).
   std::vector<double> first_guess;
   std::string first_guess_name;
+  /// The first guess is a state the flow reaches (the verified steady shape of a coarser
+  /// mesh, interpolated): when the solve from it fails, time stepping starts there instead
+  /// of at the initial shape (3D level 3 from t = 0 costs hours in the square pore).
+  bool first_guess_is_flow_state = false;
 };
 
 /// A model's integration defaults, for what RunControl leaves at 0.

@@ -515,11 +515,14 @@ DriverResult steady_drive(Dynamics& m, const Integration& how, const RunControl&
 namespace {
 
 // The solve from the state a BDF run reaches by t_end (or its outcome, if earlier); `before`
-// says what was tried first, if anything.
+// says what was tried first, if anything. The runs start at `start` (empty: the model's
+// initial state).
 DriverResult solve_from_time_stepping(Dynamics& m, const Integration& how,
                                       const RunControl& control, const Scene& s, double t_end,
                                       const std::string& before, SteadySolveReport& report,
-                                      const SteadySolveOptions& o) {
+                                      const SteadySolveOptions& o,
+                                      const std::vector<double>& start = {}) {
+  StartingAt at(m, start.empty() ? m.initial_state() : start);
   Integration pre = how;
   pre.t_end = t_end;
   pre.restart_steps = 0;
@@ -529,7 +532,7 @@ DriverResult solve_from_time_stepping(Dynamics& m, const Integration& how,
   // The solve polishes what the run reaches: ten times the criterion's tolerance is enough
   // (the 3D reference case, level 2, hovers at 2-3e-4 from t = 12 on).
   quiet.criteria.steady_tol *= 10.0;
-  const DriverResult d = drive(m, pre, quiet, scene_to_json(s));
+  const DriverResult d = drive(at, pre, quiet, scene_to_json(s));
   if (d.outcome == Outcome::Diverged)
     return single_state(m, d.state, Outcome::Diverged,
                         "steady solve: the first-guess run " + d.note);
@@ -549,7 +552,7 @@ DriverResult solve_from_time_stepping(Dynamics& m, const Integration& how,
   if (early && control.progress)
     control.progress("steady: no convergence from " + std::string(name) +
                      "; time stepping to the outcome by the run's criterion");
-  DriverResult t = early ? drive(m, how, control, scene_to_json(s)) : d;
+  DriverResult t = early ? drive(at, how, control, scene_to_json(s)) : d;
   t.note = "steady solve: " + report.solve.note + " from " + before + name +
            "; the outcome is time stepping's" + (t.note.empty() ? "" : "; " + t.note);
   return t;
@@ -586,8 +589,16 @@ DriverResult drive_scene(Dynamics& m, const Integration& how, const RunControl& 
       std::string(report->solve.converged ? unstable
                                           : "no convergence (" + report->solve.note + ")") +
       " from " + control.first_guess_name + ": ";
-  if (control.progress) control.progress("steady: " + before + "time stepping to the outcome");
-  return solve_from_time_stepping(m, how, control, s, how.t_end, before, *report, o);
+  // From a coarser mesh's steady shape the time stepping starts there (the time in the
+  // history is then counted from it), from the axisymmetric shape at the initial one (an
+  // unbuckled equilibrium is left only slowly: it is no state of the flow).
+  const bool from_guess = control.first_guess_is_flow_state;
+  if (control.progress)
+    control.progress("steady: " + before + "time stepping to the outcome" +
+                     (from_guess ? " from the first guess" : ""));
+  return solve_from_time_stepping(m, how, control, s, how.t_end,
+                                  before + (from_guess ? "time stepping from it: " : ""), *report,
+                                  o, from_guess ? control.first_guess : std::vector<double>{});
 }
 
 }  // namespace capsule::common

@@ -190,6 +190,7 @@ class RunCommand final : public Subcommand {
       const FirstGuess g = coarse_first_guess(s, control.progress);
       control.first_guess = g.state;
       control.first_guess_name = g.name;
+      control.first_guess_is_flow_state = true;
       if (!s.quiet)
         std::fprintf(stderr, "%s\n",
                      g.state.empty() ? "the coarser level did not end steady: the solve starts "

@@ -1,0 +1,73 @@
+// Where the time stepping after a failed steady solve starts (common/steady_solve.hpp,
+// drive_scene): at a first guess that is a state of the flow (a coarser mesh's verified
+// steady shape), else at the model's initial state. A relaxation toy, y' = c - y, whose steady
+// solve always fails (it has no steady drift), so that the fallback always runs.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "common/steady_solve.hpp"
+
+namespace {
+
+using namespace capsule;
+
+class Relaxation final : public common::Dynamics {
+ public:
+  int state_size() const override { return 3; }
+  std::vector<double> initial_state() const override { return {0.0, 0.0, 0.0}; }
+  bool rhs(const double* y, double* ydot) override {
+    ++rhs_;
+    for (int i = 0; i < 3; ++i) ydot[i] = 1.0 + i - y[i];
+    return true;
+  }
+  bool jacobian(const double*, double* jac) override {
+    for (int k = 0; k < 9; ++k) jac[k] = k % 4 == 0 ? -1.0 : 0.0;  // column-major -I
+    return true;
+  }
+  std::optional<common::SampleValues> sample(const double* y) override {
+    return common::SampleValues{1.0, 1.0, y[0], y[0], 0.0, 0.0};
+  }
+  double normal_velocity(const double*, const double* ydot) override {
+    return std::max({std::abs(ydot[0]), std::abs(ydot[1]), std::abs(ydot[2])});
+  }
+  long rhs_evaluations() const override { return rhs_; }
+
+ private:
+  long rhs_ = 0;
+};
+
+common::DriverResult fallback(bool guess_is_flow_state) {
+  Relaxation m;
+  common::Integration how;
+  how.t_end = 40.0;
+  common::RunControl c;
+  c.first_guess = {5.0, 5.0, 5.0};
+  c.first_guess_name = "a coarser mesh's steady shape";
+  c.first_guess_is_flow_state = guess_is_flow_state;
+  common::Scene s;
+  s.steady_solve = true;
+  std::optional<common::SteadySolveReport> report;
+  common::DriverResult d = common::drive_scene(m, how, c, s, nullptr, report);
+  EXPECT_TRUE(report.has_value() && !report->solve.converged);
+  return d;
+}
+
+}  // namespace
+
+TEST(SteadyFallback, TimeSteppingStartsAtAFirstGuessThatIsAFlowState) {
+  const common::DriverResult d = fallback(true);
+  ASSERT_FALSE(d.history.length.empty());
+  EXPECT_DOUBLE_EQ(d.history.length.front(), 5.0);  // the guess, not the initial 0
+  EXPECT_EQ(d.outcome, common::Outcome::Steady);
+  EXPECT_NEAR(d.history.length.back(), 1.0, 1e-3);  // and the flow's steady state after all
+  EXPECT_NE(d.note.find("time stepping from it"), std::string::npos) << d.note;
+}
+
+TEST(SteadyFallback, OtherwiseAtTheInitialState) {
+  const common::DriverResult d = fallback(false);
+  ASSERT_FALSE(d.history.length.empty());
+  EXPECT_DOUBLE_EQ(d.history.length.front(), 0.0);
+  EXPECT_NEAR(d.history.length.back(), 1.0, 1e-3);
+  EXPECT_EQ(d.note.find("time stepping from it"), std::string::npos) << d.note;
+}
