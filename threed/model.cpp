@@ -122,6 +122,27 @@ double memory_estimate(const ModelOptions& o) {
   return 8.0 * (w * w + 6.0 * n * n);
 }
 
+namespace {
+
+// t(k, j) = a(j, 3 k + c) for t n x m and a m x 3n (back = false), or a(j, 3 k + c) = t(k, j)
+// (back = true): the columns of one component, transposed. In 32 x 32 tiles, so that both
+// sides stay in cache: column by column it cost 1.4 s of a level-3 Jacobian.
+void strided_transpose(const Eigen::MatrixXd& from, int c, Eigen::MatrixXd& to, bool back) {
+  const Eigen::MatrixXd& t = back ? from : to;
+  const Eigen::Index n = t.rows(), m = t.cols(), tile = 32;
+#pragma omp parallel for schedule(static)
+  for (Eigen::Index j0 = 0; j0 < m; j0 += tile)
+    for (Eigen::Index k0 = 0; k0 < n; k0 += tile)
+      for (Eigen::Index k = k0; k < std::min(n, k0 + tile); ++k)
+        for (Eigen::Index j = j0; j < std::min(m, j0 + tile); ++j)
+          if (back)
+            to(j, 3 * k + c) = from(k, j);
+          else
+            to(k, j) = from(j, 3 * k + c);
+}
+
+}  // namespace
+
 Eigen::MatrixXd Model::jacobian(const Points& x) const {
   // J = A M^-1 dF / (-8 pi Ca): A M^-1 by mass solves (M acts per component, symmetric),
   // then the product with the sparse dF, never a dense-dense product.
@@ -130,9 +151,8 @@ Eigen::MatrixXd Model::jacobian(const Points& x) const {
   Eigen::MatrixXd am(3 * n, 3 * n);
   for (int c = 0; c < 3; ++c) {
     Eigen::MatrixXd cols(n, 3 * n);  // column block of component c, transposed
-    for (int k = 0; k < n; ++k) cols.row(k) = a.col(3 * k + c).transpose();
-    const Eigen::MatrixXd solved = fe_.mass_solve(x, cols);
-    for (int k = 0; k < n; ++k) am.col(3 * k + c) = solved.row(k).transpose();
+    strided_transpose(a, c, cols, false);
+    strided_transpose(fe_.mass_solve(x, cols), c, am, true);
   }
   const Eigen::SparseMatrix<double> df = fe_.force_jacobian(x);
   Eigen::MatrixXd j = (am * df) * (-1.0 / (8.0 * pi * o_.ca));

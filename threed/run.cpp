@@ -48,7 +48,7 @@ int default_restart_steps(int mesh_level) {
 }
 
 common::IntegrationDefaults integration_defaults(int mesh_level) {
-  // Eigen's blocked LU: SUNDIALS' own dense LU is unblocked and dominated the level-2 run.
+  // A blocked LU (DenseLu): SUNDIALS' own dense LU is unblocked and dominated the level-2 run.
   return {"3d",
           1e-4,
           1e-6,
@@ -149,12 +149,16 @@ class ThreeDDynamics final : public common::Dynamics {
     const std::array<Points, 3> gc = centroid_gradient(m, m.x);
     const Eigen::Index n = 3 * static_cast<Eigen::Index>(m.nodes());
     Eigen::Map<Eigen::MatrixXd> j(jac, n, n);
-    const Eigen::Map<const Eigen::RowVectorXd> wr(w.data(), n);  // row-major: state order
-    j -= (wr.transpose() / w.squaredNorm()) * wr;
+    // One rank-4 update j -= U V: row by row (the centroid terms, rows k, k + 3, ...) a
+    // column-major j is walked across, which cost about a second at level 3.
+    Eigen::MatrixXd u = Eigen::MatrixXd::Zero(n, 4), v(4, n);
+    v.row(0) = Eigen::Map<const Eigen::RowVectorXd>(w.data(), n);  // row-major: state order
+    u.col(0) = v.row(0).transpose() / w.squaredNorm();
     for (int k = 0; k < 3; ++k) {
-      const Eigen::Map<const Eigen::RowVectorXd> g(gc[k].data(), n);
-      for (Eigen::Index row = k; row < n; row += 3) j.row(row) -= g;
+      v.row(1 + k) = Eigen::Map<const Eigen::RowVectorXd>(gc[k].data(), n);
+      for (Eigen::Index row = k; row < n; row += 3) u(row, 1 + k) = 1.0;
     }
+    j.noalias() -= u * v;
     return true;
   }
   // The circular pore is symmetric about its axis: a rigid rotation about z is neutral.
