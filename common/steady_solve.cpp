@@ -548,7 +548,7 @@ DriverResult solve_from_time_stepping(Dynamics& m, const Integration& how,
   // early, at the loose tolerance or at kFirstGuessTime, is run again to the outcome by the
   // run's own criterion.
   const bool early =
-      d.outcome == Outcome::Steady || (d.outcome == Outcome::TimeLimit && d.time < how.t_end);
+      d.outcome == Outcome::Steady || (d.outcome == Outcome::TimeLimit && t_end < how.t_end);
   if (early && control.progress)
     control.progress("steady: no convergence from " + std::string(name) +
                      "; time stepping to the outcome by the run's criterion");

@@ -71,3 +71,53 @@ TEST(SteadyFallback, OtherwiseAtTheInitialState) {
   EXPECT_NEAR(d.history.length.back(), 1.0, 1e-3);
   EXPECT_EQ(d.note.find("time stepping from it"), std::string::npos) << d.note;
 }
+
+namespace {
+
+// Never steady: a rotation y0' = y1, y1' = -y0 (z fixed) keeps its speed.
+class Rotation final : public common::Dynamics {
+ public:
+  int state_size() const override { return 3; }
+  std::vector<double> initial_state() const override { return {1.0, 0.0, 0.0}; }
+  bool rhs(const double* y, double* ydot) override {
+    ++rhs_;
+    ydot[0] = y[1], ydot[1] = -y[0], ydot[2] = 0.0;
+    return true;
+  }
+  bool jacobian(const double*, double* jac) override {
+    std::fill(jac, jac + 9, 0.0);
+    jac[3] = 1.0, jac[1] = -1.0;  // column-major: d y0'/d y1 = 1, d y1'/d y0 = -1
+    return true;
+  }
+  std::optional<common::SampleValues> sample(const double* y) override {
+    return common::SampleValues{1.0, 1.0, y[0], y[0], 0.0, 0.0};
+  }
+  double normal_velocity(const double* y, const double*) override { return std::hypot(y[0], y[1]); }
+  long rhs_evaluations() const override { return rhs_; }
+
+ private:
+  long rhs_ = 0;
+};
+
+}  // namespace
+
+TEST(SteadyFallback, ARunThatReachedTheTimeLimitIsNotRunAgain) {
+  common::Integration how;
+  how.t_end = 5.0;
+  common::RunControl c;
+  common::Scene s;
+  Rotation plain;
+  const common::DriverResult once = common::drive(plain, how, c, "{}");
+  ASSERT_EQ(once.outcome, common::Outcome::TimeLimit);
+  Rotation m;
+  c.first_guess = {0.0, 1.0, 0.0};
+  c.first_guess_name = "a coarser mesh's steady shape";
+  c.first_guess_is_flow_state = true;
+  s.steady_solve = true;
+  std::optional<common::SteadySolveReport> report;
+  const common::DriverResult d = common::drive_scene(m, how, c, s, nullptr, report);
+  EXPECT_EQ(d.outcome, common::Outcome::TimeLimit);
+  // The fallback's time stepping to t_end once (the same work as the plain run, plus the
+  // failed solves' few evaluations), not a second time to the same end.
+  EXPECT_LT(m.rhs_evaluations(), 1.5 * plain.rhs_evaluations());
+}
