@@ -1,5 +1,6 @@
 #include "common/dense_lu.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 #include <string>
 
@@ -14,6 +15,12 @@ void dgetrs_(const char* trans, const int* n, const int* nrhs, const double* a, 
 
 namespace capsule::common {
 
+void DenseLu::check_rows(Eigen::Index rows) const {
+  if (rows != n_)
+    throw std::invalid_argument("DenseLu: right-hand side of " + std::to_string(rows) +
+                                " rows for a matrix of " + std::to_string(n_));
+}
+
 #ifdef CAPSULE_HAVE_LAPACK
 
 void DenseLu::compute(Eigen::MatrixXd a) {
@@ -21,9 +28,9 @@ void DenseLu::compute(Eigen::MatrixXd a) {
   n_ = a.rows();
   lu_ = std::move(a);
   pivots_.assign(static_cast<std::size_t>(n_), 0);
-  const int n = static_cast<int>(n_);
+  const int n = static_cast<int>(n_), lda = std::max(1, n);
   int info = 0;
-  dgetrf_(&n, &n, lu_.data(), &n, pivots_.data(), &info);
+  dgetrf_(&n, &n, lu_.data(), &lda, pivots_.data(), &info);
   // info > 0: an exactly zero pivot. Eigen's LU carries on with infinities; so do we (the
   // solve then returns non-finite values, which the callers test), rather than throw from
   // inside an integrator callback.
@@ -31,19 +38,21 @@ void DenseLu::compute(Eigen::MatrixXd a) {
 }
 
 Eigen::MatrixXd DenseLu::solve_columns(const Eigen::MatrixXd& b) const {
+  check_rows(b.rows());
   Eigen::MatrixXd x = b;
-  const int n = static_cast<int>(n_), nrhs = static_cast<int>(b.cols());
+  const int n = static_cast<int>(n_), nrhs = static_cast<int>(b.cols()), ld = std::max(1, n);
   int info = 0;
-  dgetrs_("N", &n, &nrhs, lu_.data(), &n, pivots_.data(), x.data(), &n, &info, 1);
+  dgetrs_("N", &n, &nrhs, lu_.data(), &ld, pivots_.data(), x.data(), &ld, &info, 1);
   if (info < 0) throw std::runtime_error("dgetrs: argument " + std::to_string(-info));
   return x;
 }
 
 Eigen::VectorXd DenseLu::solve(const Eigen::Ref<const Eigen::VectorXd>& b) const {
+  check_rows(b.rows());
   Eigen::VectorXd x = b;
-  const int n = static_cast<int>(n_), nrhs = 1;
+  const int n = static_cast<int>(n_), nrhs = 1, ld = std::max(1, n);
   int info = 0;
-  dgetrs_("N", &n, &nrhs, lu_.data(), &n, pivots_.data(), x.data(), &n, &info, 1);
+  dgetrs_("N", &n, &nrhs, lu_.data(), &ld, pivots_.data(), x.data(), &ld, &info, 1);
   if (info < 0) throw std::runtime_error("dgetrs: argument " + std::to_string(-info));
   return x;
 }
@@ -57,13 +66,15 @@ const char* DenseLu::backend() {
 void DenseLu::compute(Eigen::MatrixXd a) {
   if (a.rows() != a.cols()) throw std::invalid_argument("DenseLu: matrix not square");
   n_ = a.rows();
-  const Eigen::PartialPivLU<Eigen::MatrixXd> lu(std::move(a));
-  lu_ = lu.matrixLU();
+  // In place: the factors overwrite a, no second n x n copy (the wall block is 1 GB).
+  const Eigen::PartialPivLU<Eigen::Ref<Eigen::MatrixXd> > lu(a);
   const auto& p = lu.permutationP().indices();
   pivots_.assign(p.data(), p.data() + p.size());
+  lu_ = std::move(a);
 }
 
 Eigen::MatrixXd DenseLu::solve_columns(const Eigen::MatrixXd& b) const {
+  check_rows(b.rows());
   Eigen::MatrixXd x(b.rows(), b.cols());
   for (Eigen::Index i = 0; i < n_; ++i) x.row(pivots_[static_cast<std::size_t>(i)]) = b.row(i);
   lu_.triangularView<Eigen::UnitLower>().solveInPlace(x);

@@ -27,6 +27,7 @@ class DenseLu {
   static const char* backend();
 
  private:
+  void check_rows(Eigen::Index rows) const;
   // The same members whichever backend (the macro is private to common/, the layout is not):
   // the packed factors L\U and the row permutation (LAPACK's 1-based row swaps, or Eigen's
   // permutation indices).

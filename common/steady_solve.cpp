@@ -524,7 +524,7 @@ DriverResult solve_from_time_stepping(Dynamics& m, const Integration& how,
                                       const std::vector<double>& start = {}) {
   StartingAt at(m, start.empty() ? m.initial_state() : start);
   Integration pre = how;
-  pre.t_end = t_end;
+  pre.t_end = std::min(t_end, how.t_end);
   pre.restart_steps = 0;
   RunControl quiet = control;
   quiet.folder.clear();

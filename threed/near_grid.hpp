@@ -45,7 +45,9 @@ class NearGrid {
  private:
   // Cells of side max(reach): every near centre lies in one of the 27 cells around t.
   Eigen::Vector3i cell_of(const Eigen::Vector3d& p) const {
-    return (p / cell_).array().floor().cast<int>();
+    // Clamped before the cast (a cast out of int's range is undefined): cells beyond
+    // +-2^20 share the outermost ones, which only adds candidates the distance test drops.
+    return (p / cell_).array().floor().max(-1048576.0).min(1048576.0).cast<int>();
   }
   static long long key(const Eigen::Vector3i& c) {
     // 21 bits per coordinate: cells within +-1e6, far more than any mesh in ell spans.

@@ -223,6 +223,8 @@ Points flat_single_layer(const FlatMesh& m, const Points& f, const Points& targe
   // degree-2 rule (3 points instead of 7): the wall beyond the capsule's ends, 33 % of the
   // wall's far-field samples at level 3, for a change of 1.5e-9 of the wall's share of the
   // capsule velocity (2.3e-8 at level 2; degree 2 at 3 sizes: 3.2e-8, degree 1 at 6: 3e-6).
+  const int nt = static_cast<int>(targets.rows());
+  if (nt == 0) return Points(0, 3);
   const Eigen::Vector3d lo = targets.colwise().minCoeff().transpose(),
                         hi = targets.colwise().maxCoeff().transpose();
   const bool bounded = !self && targets.allFinite();
@@ -235,14 +237,17 @@ Points flat_single_layer(const FlatMesh& m, const Points& f, const Points& targe
     first[e + 1] = first[e] + (coarse[e] ? nk_far : nk);
   }
   const PointSources src = flat_sources(m, f, coarse);
-  const int nt = static_cast<int>(targets.rows());
   std::vector<Eigen::Vector3d> centres(els.size());
   std::vector<double> reach(els.size());
   for (std::size_t e = 0; e < els.size(); ++e)
     centres[e] = els[e].centre, reach[e] = kFar * els[e].size;
-  // An element holding the target vertex (self) is within kFar sizes of it: near as well;
-  // a coarse element is near no target.
+  // A coarse element is near no target. An element holding the target vertex (self) is
+  // within kFar sizes of it, but is added by incidence all the same (its singular rule).
   const NearGrid grid(centres, reach);
+  std::vector<std::vector<int>> incident(self ? m.nodes() : 0);
+  if (self)
+    for (int e = 0; e < m.elements(); ++e)
+      for (int k = 0; k < 3; ++k) incident[m.tri[e][k]].push_back(e);
   Points u(nt, 3);
 #pragma omp parallel for schedule(dynamic, 8)
   for (int i = 0; i < nt; ++i) {
@@ -250,6 +255,11 @@ Points flat_single_layer(const FlatMesh& m, const Points& f, const Points& targe
     Eigen::Vector3d acc = stokeslet_sum(src, t.x(), t.y(), t.z());
     std::vector<int> near;
     grid.near(t, near);
+    if (self) {
+      near.insert(near.end(), incident[i].begin(), incident[i].end());
+      std::sort(near.begin(), near.end());
+      near.erase(std::unique(near.begin(), near.end()), near.end());
+    }
     for (const int e : near) {
       int vertex = -1;
       if (self)
