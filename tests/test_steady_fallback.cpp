@@ -12,9 +12,21 @@ namespace {
 
 using namespace capsule;
 
-class Relaxation final : public common::Dynamics {
+// What the two toys share: three unknowns, y[0] as the "length", a count of evaluations.
+class Toy : public common::Dynamics {
  public:
   int state_size() const override { return 3; }
+  std::optional<common::SampleValues> sample(const double* y) override {
+    return common::SampleValues{1.0, 1.0, y[0], y[0], 0.0, 0.0};
+  }
+  long rhs_evaluations() const override { return rhs_; }
+
+ protected:
+  long rhs_ = 0;
+};
+
+class Relaxation final : public Toy {
+ public:
   std::vector<double> initial_state() const override { return {0.0, 0.0, 0.0}; }
   bool rhs(const double* y, double* ydot) override {
     ++rhs_;
@@ -25,16 +37,9 @@ class Relaxation final : public common::Dynamics {
     for (int k = 0; k < 9; ++k) jac[k] = k % 4 == 0 ? -1.0 : 0.0;  // column-major -I
     return true;
   }
-  std::optional<common::SampleValues> sample(const double* y) override {
-    return common::SampleValues{1.0, 1.0, y[0], y[0], 0.0, 0.0};
-  }
   double normal_velocity(const double*, const double* ydot) override {
     return std::max({std::abs(ydot[0]), std::abs(ydot[1]), std::abs(ydot[2])});
   }
-  long rhs_evaluations() const override { return rhs_; }
-
- private:
-  long rhs_ = 0;
 };
 
 common::DriverResult fallback(bool guess_is_flow_state) {
@@ -75,9 +80,8 @@ TEST(SteadyFallback, OtherwiseAtTheInitialState) {
 namespace {
 
 // Never steady: a rotation y0' = y1, y1' = -y0 (z fixed) keeps its speed.
-class Rotation final : public common::Dynamics {
+class Rotation final : public Toy {
  public:
-  int state_size() const override { return 3; }
   std::vector<double> initial_state() const override { return {1.0, 0.0, 0.0}; }
   bool rhs(const double* y, double* ydot) override {
     ++rhs_;
@@ -89,14 +93,7 @@ class Rotation final : public common::Dynamics {
     jac[3] = 1.0, jac[1] = -1.0;  // column-major: d y0'/d y1 = 1, d y1'/d y0 = -1
     return true;
   }
-  std::optional<common::SampleValues> sample(const double* y) override {
-    return common::SampleValues{1.0, 1.0, y[0], y[0], 0.0, 0.0};
-  }
   double normal_velocity(const double* y, const double*) override { return std::hypot(y[0], y[1]); }
-  long rhs_evaluations() const override { return rhs_; }
-
- private:
-  long rhs_ = 0;
 };
 
 }  // namespace
