@@ -40,6 +40,7 @@ struct CallbackData {
   Dynamics* model;
   std::vector<double> jac, jac_state;
   bool reuse_next = false;
+  long evaluations = 0;  // model Jacobians evaluated (not handed back)
 };
 
 // --- SUNDIALS callbacks: the model says false, the integrator hears "recoverable" (1).
@@ -62,6 +63,7 @@ int jacobian_callback(sunrealtype, N_Vector y, N_Vector, SUNMatrix jac, void* da
     return 0;
   }
   const double* x = N_VGetArrayPointer(y);
+  ++d->evaluations;
   if (!d->model->jacobian(x, out)) return 1;
   const auto n = static_cast<std::size_t>(N_VGetLength(y));
   d->jac.assign(out, out + n * n);
@@ -131,9 +133,12 @@ class Integrator {
                                                          : SUNLinSol_Dense(y_, jac_, ctx_);
       CVodeSetLinearSolver(cvode_, ls_, jac_);
       if (how.model_jacobian) CVodeSetJacFn(cvode_, jacobian_callback);
-      if (first_step > 0) CVodeSetInitStep(cvode_, first_step);
+      if (first_step > 0 || how.first_step > 0)
+        CVodeSetInitStep(cvode_, first_step > 0 ? first_step : how.first_step);
+      if (how.max_step > 0) CVodeSetMaxStep(cvode_, how.max_step);
       if (how.model_jacobian && !jacobian_state.empty()) {
         cb_.jac.resize(static_cast<std::size_t>(n) * n);
+        ++cb_.evaluations;
         if (m.jacobian(jacobian_state.data(), cb_.jac.data()))
           cb_.jac_state = jacobian_state, cb_.reuse_next = true;
         else
@@ -148,7 +153,9 @@ class Integrator {
         ERKStepSetFixedStep(erk_, how.dt);
       } else {
         ERKStepSStolerances(erk_, how.rtol, how.atol);
-        if (first_step > 0) ERKStepSetInitStep(erk_, first_step);
+        if (first_step > 0 || how.first_step > 0)
+          ERKStepSetInitStep(erk_, first_step > 0 ? first_step : how.first_step);
+        if (how.max_step > 0) ERKStepSetMaxStep(erk_, how.max_step);
       }
     }
   }
@@ -185,6 +192,14 @@ class Integrator {
     else
       ERKStepGetCurrentStep(erk_, &h);
     return h;
+  }
+  /// Model Jacobians evaluated so far.
+  long jacobian_evaluations() const { return cb_.evaluations; }
+  /// Setups of the linear solver since the last (re)start (BDF; 0 otherwise).
+  long linear_setups() const {
+    long s = 0;
+    if (cvode_) CVodeGetNumLinSolvSetups(cvode_, &s);
+    return s;
   }
   /// Restarts at (t, current state) with first step h, as a resumed run starts.
   void restart(double t, double h) {
@@ -334,6 +349,8 @@ class DriverRun {
     res_.time = t_;
     res_.steps = total_steps();
     res_.rhs_evaluations = total_rhs();
+    res_.jacobian_evaluations = integ_.jacobian_evaluations();
+    res_.linear_setups = setups_before_ + integ_.linear_setups();
     res_.state.assign(integ_.y(), integ_.y() + n_);
     res_.wall_seconds = wall_before_ + seconds_since(start_);
     status(std::string(outcome_name(res_.outcome)));
@@ -391,6 +408,7 @@ class DriverRun {
   void restart() {
     const double h = integ_.next_step();
     steps_before_ += integ_.steps();
+    setups_before_ += integ_.linear_setups();
     integ_.restart(t_, h);
     if (control_.folder.empty()) return;
     Checkpoint cp;
@@ -449,6 +467,7 @@ class DriverRun {
   const double t_start_;
   const int restart_steps_;
   long steps_before_;
+  long setups_before_ = 0;
   const long rhs_before_;
   Integrator integ_;
   OutcomeDetector detector_;

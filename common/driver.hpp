@@ -86,6 +86,8 @@ struct Integration {
   long max_steps = 200000;
   double t_end = 40.0;
   int restart_steps = 0;  // internal steps between restarts; 0 = never
+  /// Adaptive steps: the first and the largest step, ell / V (0: the integrator's choice).
+  double first_step = 0.0, max_step = 0.0;
 };
 
 /// What the caller of a model's run decides; the same for both models.
@@ -136,6 +138,9 @@ struct DriverResult {
   Outcome outcome = Outcome::TimeLimit;
   double time = 0;
   long steps = 0, rhs_evaluations = 0;
+  /// BDF: model Jacobians evaluated, and setups of the linear solver (each an LU of
+  /// I - gamma J), in this process (a resumed run counts from its checkpoint).
+  long jacobian_evaluations = 0, linear_setups = 0;
   double wall_seconds = 0;
   int checkpoints = 0;
   History history;

@@ -55,6 +55,9 @@ nlohmann::json steady_solve_json(const SteadySolveReport& p) {
             {"outcome", p.verification},
             {"residual", number(p.verification_residual)},
             {"displacement", number(p.verification_displacement)},
+            {"jacobians", p.verification_jacobians},
+            {"factorizations", p.verification_factorizations},
+            {"wall_seconds", number(p.verification_seconds)},
             {"verified", p.stable}}}};
 }
 

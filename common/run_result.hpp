@@ -6,9 +6,12 @@
 #include <cmath>
 #include <complex>
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
+
+#include <Eigen/Core>
 
 #include "common/io.hpp"
 #include "common/outcome.hpp"
@@ -74,6 +77,11 @@ struct SteadySolveResult {
   double shape_residual = NAN;  // Dynamics::normal_velocity of dy/dt there
   double wall_seconds = 0;
   SteadyStability stability;
+  /// SteadySolveOptions::keep_jacobian: the model Jacobian d(dy/dt)/dy of the last
+  /// preconditioner, evaluated at jacobian_state (an iterate near the solution), for the
+  /// verification run's first step (a 3D level-3 Jacobian costs 8-9 s). Null otherwise.
+  std::shared_ptr<const Eigen::MatrixXd> model_jacobian;
+  std::vector<double> jacobian_state;
 };
 
 /// What `--steady` reports in summary.json ("steady_solve").
@@ -86,6 +94,10 @@ struct SteadySolveReport {
   std::string verification;  // "steady", or the outcome it ended with
   double verification_residual = NAN;
   double verification_displacement = NAN;  // max |y(end) - y*| over the state
+  /// Its cost: model Jacobians evaluated (besides the solve's last one, handed over), LUs,
+  /// seconds.
+  long verification_jacobians = 0, verification_factorizations = 0;
+  double verification_seconds = NAN;
   bool stable = false;
   /// Above this rightmost eigenvalue (in V / ell) the state is an unstable equilibrium.
   /// Between 0 and it the state is `marginal`: such a mode (e-folding over more than

@@ -14,6 +14,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <stdexcept>
 
 namespace capsule::common {
@@ -282,6 +283,7 @@ class SteadySolver {
     const double shift = std::max(1.0 / dtau_, o_.shift_min);
     if (jp_.size() == 0 || (!fresh_ && krylov_.last_iterations() > o_.krylov_max / 2)) {
       if (!g_.preconditioner_matrix(y_, jp_)) return false;
+      jp_state_ = y_;
       ++r_.jacobians, fresh_ = true;
       krylov_.factor(jp_, shift), ++r_.factorizations;
     } else if (shift > 3.0 * krylov_.shift() || shift < krylov_.shift() / 3.0) {
@@ -335,7 +337,7 @@ class SteadySolver {
     r_.linear_iterations = krylov_.iterations();
     if (converged) {
       // A first guess that is already converged has no preconditioner yet.
-      if (jp_.size() == 0 && g_.preconditioner_matrix(y_, jp_)) ++r_.jacobians;
+      if (jp_.size() == 0 && g_.preconditioner_matrix(y_, jp_)) jp_state_ = y_, ++r_.jacobians;
       if (jp_.size() == 0) {
         r_.stability.note = "the model Jacobian failed at the solution";
       } else {
@@ -351,11 +353,23 @@ class SteadySolver {
                         r_.stability.rightmost, r_.stability.wall_seconds);
           o_.progress(line);
         }
+        if (o_.keep_jacobian) keep_model_jacobian();
       }
     }
     r_.rhs_evaluations = m_.rhs_evaluations() - rhs_before_;
     r_.wall_seconds = seconds_since(start_);
     return r_;
+  }
+
+  // J_p less the drift's Jacobian is the model's: -((-J_p) + D) = J_p - D exactly in
+  // floating point. Only where the model adds D itself (else it came from difference
+  // quotients, which the model cannot take back out).
+  void keep_model_jacobian() {
+    jp_ *= -1.0;
+    if (!m_.add_steady_drift_jacobian(jp_state_.data(), jp_.data())) return;
+    jp_ *= -1.0;
+    r_.model_jacobian = std::make_shared<const Eigen::MatrixXd>(std::move(jp_));
+    r_.jacobian_state.assign(jp_state_.data(), jp_state_.data() + n_);
   }
 
   Dynamics& m_;
@@ -367,6 +381,7 @@ class SteadySolver {
   SteadyResidual g_;
   KrylovStep krylov_;
   Eigen::MatrixXd jp_;
+  VectorXd jp_state_;  // where J_p was evaluated
   SteadySolveResult r_;
   double dtau_ = o_.dtau0;
   double first_ = 0;    // the residual of the first guess
@@ -401,14 +416,31 @@ SteadyStability steady_stability(Dynamics& m, const std::vector<double>& y0,
 
 namespace {
 
-// The model from another initial state (the verification run starts at the solution).
+// The model from another initial state (the verification run starts at the solution). The
+// integrator's first Jacobian may be one the solve already has (`first_jacobian`, from a
+// state near y0): the Newton iteration of a BDF step needs only an approximate Jacobian, and
+// its error control does not depend on it.
 class StartingAt final : public Dynamics {
  public:
-  StartingAt(Dynamics& m, std::vector<double> y0) : m_(m), y0_(std::move(y0)) {}
+  StartingAt(Dynamics& m, std::vector<double> y0,
+             std::shared_ptr<const Eigen::MatrixXd> first_jacobian = nullptr)
+      : m_(m), y0_(std::move(y0)), first_jacobian_(std::move(first_jacobian)) {
+    const int n = m_.state_size();
+    if (first_jacobian_ && (first_jacobian_->rows() != n || first_jacobian_->cols() != n))
+      first_jacobian_.reset();
+  }
   int state_size() const override { return m_.state_size(); }
   std::vector<double> initial_state() const override { return y0_; }
   bool rhs(const double* y, double* ydot) override { return m_.rhs(y, ydot); }
-  bool jacobian(const double* y, double* jac) override { return m_.jacobian(y, jac); }
+  bool jacobian(const double* y, double* jac) override {
+    if (!first_jacobian_) return m_.jacobian(y, jac);
+    std::copy_n(first_jacobian_->data(), first_jacobian_->size(), jac);
+    first_jacobian_.reset();
+    handed_over_ = true;
+    return true;
+  }
+  /// Whether the integrator's first Jacobian was the one handed over.
+  bool handed_over() const { return handed_over_; }
   std::optional<SampleValues> sample(const double* y) override { return m_.sample(y); }
   double normal_velocity(const double* y, const double* ydot) override {
     return m_.normal_velocity(y, ydot);
@@ -419,6 +451,8 @@ class StartingAt final : public Dynamics {
  private:
   Dynamics& m_;
   std::vector<double> y0_;
+  std::shared_ptr<const Eigen::MatrixXd> first_jacobian_;
+  bool handed_over_ = false;
 };
 
 // A DriverResult of one state (the solve's last), with its one sample as the history.
@@ -453,7 +487,9 @@ DriverResult steady_drive(Dynamics& m, const Integration& how, const RunControl&
   report = {};
   report.first_guess = first_guess;
   report.stability_threshold = kMarginalRate;
-  report.solve = solve_steady(m, y0, o);
+  SteadySolveOptions keep = o;
+  keep.keep_jacobian = true;
+  report.solve = solve_steady(m, y0, keep);
   const SteadySolveResult& s = report.solve;
   auto timed = [&](DriverResult d) {
     d.wall_seconds = seconds_since(start);
@@ -480,13 +516,23 @@ DriverResult steady_drive(Dynamics& m, const Integration& how, const RunControl&
   std::vector<double> yv = s.state;
   for (std::size_t i = 0; i < yv.size() && i < s.stability.least_stable_mode.size(); ++i)
     yv[i] += report.perturbation * s.stability.least_stable_mode[i];
-  StartingAt from(m, yv);
+  StartingAt from(m, yv, std::move(report.solve.model_jacobian));
   Integration hv = how;
-  hv.t_end = control.criteria.steady_window + 2.0 * control.sample_interval;
+  // The window plus three samples: the criterion may leave out the first ones, where the
+  // perturbation's part off the mode (the mode is a Ritz vector) decays within the first
+  // step (3D level 3: normal velocity 2e-4 at t = 0.1, 4e-5 after).
+  hv.t_end = control.criteria.steady_window + 3.0 * control.sample_interval;
   hv.restart_steps = 0;  // no checkpoints: a verification run is redone, not resumed
+  // Steps of one sample interval from the first: from a steady state the integrator's own
+  // first step is small and grows step by step, each step a new LU of I - gamma J (4-5 s at
+  // 3D level 3; five of them in 1.2 time units). Capped steps only add accuracy.
+  hv.first_step = hv.max_step = control.sample_interval;
   DriverResult d = drive(from, hv, control, scene_json);
   report.verification = std::string(outcome_name(d.outcome));
   report.verification_residual = d.steady_residual;
+  report.verification_jacobians = d.jacobian_evaluations - (from.handed_over() ? 1 : 0);
+  report.verification_factorizations = d.linear_setups;
+  report.verification_seconds = d.wall_seconds;
   // The displacement without the neutral motion (the slow rigid rotation about the axis of
   // the circular pore that the discrete wall leaves and time stepping follows).
   const int n = m.state_size();

@@ -49,6 +49,9 @@ struct SteadySolveOptions {
   double forcing = 1e-2;    // GMRES: ||residual|| <= forcing ||G||
   int krylov_max = 60;
   StabilityMethod stability_method = StabilityMethod::Davidson;
+  /// Keep the last model Jacobian in the result (SteadySolveResult::model_jacobian; n^2
+  /// doubles, 470 MB at 3D level 3: off for the many solves of a branch continuation).
+  bool keep_jacobian = false;
   std::function<void(const std::string&)> progress;
 };
 
