@@ -15,7 +15,7 @@ Model::Model(const ModelOptions& o) : o_(o), mesh_(icosphere(o.level, o.a)), fe_
   if (o_.scene != SceneKind::Pore) return;
   wall_ = pore_wall(o_.wall);
   exit_ = exit_section(o_.wall);
-  wall_lu_.compute(flat_self_matrix(wall_));
+  wall_solver_ = WallSolver(wall_);
   Points ez = Points::Zero(exit_.nodes(), 3);
   ez.col(2).setOnes();
   const Points s2 = flat_single_layer(exit_, ez, wall_.x, false);
@@ -91,7 +91,7 @@ Points Model::pore_velocities(const Points& x, RhsSplit* split) const {
   const Eigen::VectorXd rhs =
       -Eigen::Map<const Eigen::VectorXd>(b.data(), b.size()) + last_dp_ * s2_on_wall_;
   lap(&RhsSplit::assembly);
-  const Eigen::VectorXd fv = wall_lu_.solve(rhs);
+  const Eigen::VectorXd fv = wall_solver_.solve(rhs);
   lap(&RhsSplit::wall_solve);
   const Points f = Eigen::Map<const Points>(fv.data(), wall_.nodes(), 3);
   Points ez = Points::Zero(exit_.nodes(), 3);
@@ -114,12 +114,17 @@ Points Model::pore_velocities(const Points& x, RhsSplit* split) const {
 
 double memory_estimate(const ModelOptions& o) {
   const double n = 3.0 * (10.0 * std::pow(4.0, o.level + 1) + 2.0);  // P2 nodes x 3
-  const double w = o.scene == SceneKind::Pore ? 3.0 * pore_wall(o.wall).nodes() : 0.0;
-  // The factored wall self-block (its assembly copy is gone before the first Jacobian), and
+  double wall = 0.0;
+  if (o.scene == SceneKind::Pore) {
+    const FlatMesh m = pore_wall(o.wall);
+    wall = WallSolver::factor_bytes(3.0 * m.nodes(), m.rotations);
+  }
+  // The factored wall self-block (its assembly rows are gone before the first Jacobian), and
   // about five n x n matrices alive at once in the Jacobian set-up (calibrated: level 3,
-  // n = 7686 and 3825 wall nodes, estimated 3.41 GB, measured 3.39 GB maximum resident
-  // size), plus the driver's copy of the Jacobian in use, kept across restarts.
-  return 8.0 * (w * w + 6.0 * n * n);
+  // n = 7686 and 3825 wall nodes, the wall as one dense block, estimated 3.41 GB, measured
+  // 3.39 GB maximum resident size), plus the driver's copy of the Jacobian in use, kept
+  // across restarts.
+  return wall + 8.0 * 6.0 * n * n;
 }
 
 namespace {

@@ -9,10 +9,10 @@
 #include <vector>
 
 #include "common/constitutive.hpp"
-#include "common/dense_lu.hpp"
 #include "threed/membrane.hpp"
 #include "threed/single_layer.hpp"
 #include "threed/wall.hpp"
+#include "threed/wall_solver.hpp"
 
 namespace capsule::threed {
 
@@ -91,7 +91,7 @@ class Model {
   SurfaceMesh mesh_;
   MembraneFE fe_;
   FlatMesh wall_, exit_;
-  common::DenseLu wall_lu_;     // eq. (2.15) self-block, factored once
+  WallSolver wall_solver_;      // eq. (2.15) self-block, factored once
   Eigen::VectorXd s2_on_wall_;  // int_S2 J.e_z at the wall nodes
   double flux_ = 1.0;           // Q of eq. (2.14)
   mutable double last_vo_ = 0.0, last_dp_ = 0.0;

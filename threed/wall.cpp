@@ -167,6 +167,8 @@ FlatMesh pore_wall(const WallOptions& o) {
                 d = (k + 1) * n + (j + 1) % n;
       m.tri.push_back({a, b, c}), m.tri.push_back({b, d, c});  // normals towards the axis
     }
+  // The circle's ring is n equal steps; the square's outline repeats every quarter turn.
+  m.ring = n, m.rotations = o.shape == PoreShape::Circle ? n : 4;
   return m;
 }
 
@@ -281,12 +283,13 @@ Points flat_single_layer(const FlatMesh& m, const Points& f, const Points& targe
   return u;
 }
 
-Eigen::MatrixXd flat_self_matrix(const FlatMesh& m) {
+Eigen::MatrixXd flat_self_rows(const FlatMesh& m, const std::vector<int>& targets) {
   const std::vector<FlatElement> els = flat_elements(m);
-  const int n = m.nodes();
-  Eigen::MatrixXd a = Eigen::MatrixXd::Zero(3 * n, 3 * n);
+  const int nt = static_cast<int>(targets.size());
+  Eigen::MatrixXd a = Eigen::MatrixXd::Zero(3 * nt, 3 * m.nodes());
 #pragma omp parallel for schedule(dynamic, 8)
-  for (int i = 0; i < n; ++i) {
+  for (int r = 0; r < nt; ++r) {
+    const int i = targets[r];
     const Eigen::Vector3d t = m.x.row(i).transpose();
     for (int e = 0; e < m.elements(); ++e) {
       int vertex = -1;
@@ -295,10 +298,16 @@ Eigen::MatrixXd flat_self_matrix(const FlatMesh& m) {
       Hat3 h;
       for (auto& mm : h.m) mm.setZero();
       integrate_flat(els[e].v, t, vertex, h);
-      for (int k = 0; k < 3; ++k) a.block<3, 3>(3 * i, 3 * m.tri[e][k]) += h.m[k];
+      for (int k = 0; k < 3; ++k) a.block<3, 3>(3 * r, 3 * m.tri[e][k]) += h.m[k];
     }
   }
   return a;
+}
+
+Eigen::MatrixXd flat_self_matrix(const FlatMesh& m) {
+  std::vector<int> all(m.nodes());
+  for (int i = 0; i < m.nodes(); ++i) all[i] = i;
+  return flat_self_rows(m, all);
 }
 
 double pore_axial_velocity(PoreShape shape, double x, double y) {

@@ -17,6 +17,10 @@ enum class PoreShape { Circle, Square };
 struct FlatMesh {
   Points x;
   std::vector<std::array<int, 3>> tri;
+  /// Rotational symmetry about the z axis (pore_wall): nodes k * ring + j in rings of `ring`,
+  /// elements in the same pattern on every ring step, and a turn by 2 pi / rotations maps
+  /// node j of a ring to node j + ring / rotations. rotations = 1: none known.
+  int ring = 0, rotations = 1;
   int nodes() const { return static_cast<int>(x.rows()); }
   int elements() const { return static_cast<int>(tri.size()); }
 };
@@ -46,6 +50,8 @@ Points flat_single_layer(const FlatMesh& m, const Points& f, const Points& targe
 
 /// The matrix of flat_single_layer on the mesh nodes (3 n x 3 n, node-major).
 Eigen::MatrixXd flat_self_matrix(const FlatMesh& m);
+/// Its rows for the target nodes `targets` (3 |targets| x 3 n, in their order).
+Eigen::MatrixXd flat_self_rows(const FlatMesh& m, const std::vector<int>& targets);
 
 /// Cross-section outline (counter-clockwise) and undisturbed axial velocity (mean 1).
 double pore_axial_velocity(PoreShape shape, double x, double y);
