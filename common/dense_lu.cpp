@@ -10,6 +10,9 @@ extern "C" {
 void dgetrf_(const int* m, const int* n, double* a, const int* lda, int* ipiv, int* info);
 void dgetrs_(const char* trans, const int* n, const int* nrhs, const double* a, const int* lda,
              const int* ipiv, double* b, const int* ldb, int* info, std::size_t trans_len);
+void sgetrf_(const int* m, const int* n, float* a, const int* lda, int* ipiv, int* info);
+void sgetrs_(const char* trans, const int* n, const int* nrhs, const float* a, const int* lda,
+             const int* ipiv, float* b, const int* ldb, int* info, std::size_t trans_len);
 }
 #endif
 
@@ -61,6 +64,27 @@ const char* DenseLu::backend() {
   return "LAPACK (OpenBLAS)";
 }
 
+void FloatLu::compute(Eigen::MatrixXf a) {
+  if (a.rows() != a.cols()) throw std::invalid_argument("FloatLu: matrix not square");
+  n_ = a.rows();
+  lu_ = std::move(a);
+  pivots_.assign(static_cast<std::size_t>(n_), 0);
+  const int n = static_cast<int>(n_), lda = std::max(1, n);
+  int info = 0;
+  sgetrf_(&n, &n, lu_.data(), &lda, pivots_.data(), &info);
+  if (info < 0) throw std::runtime_error("sgetrf: argument " + std::to_string(-info));
+}
+
+Eigen::VectorXd FloatLu::solve(const Eigen::Ref<const Eigen::VectorXd>& b) const {
+  if (b.rows() != n_) throw std::invalid_argument("FloatLu: right-hand side of wrong size");
+  Eigen::VectorXf x = b.cast<float>();
+  const int n = static_cast<int>(n_), nrhs = 1, ld = std::max(1, n);
+  int info = 0;
+  sgetrs_("N", &n, &nrhs, lu_.data(), &ld, pivots_.data(), x.data(), &ld, &info, 1);
+  if (info < 0) throw std::runtime_error("sgetrs: argument " + std::to_string(-info));
+  return x.cast<double>();
+}
+
 #else
 
 void DenseLu::compute(Eigen::MatrixXd a) {
@@ -88,6 +112,24 @@ Eigen::VectorXd DenseLu::solve(const Eigen::Ref<const Eigen::VectorXd>& b) const
 
 const char* DenseLu::backend() {
   return "Eigen";
+}
+
+void FloatLu::compute(Eigen::MatrixXf a) {
+  if (a.rows() != a.cols()) throw std::invalid_argument("FloatLu: matrix not square");
+  n_ = a.rows();
+  const Eigen::PartialPivLU<Eigen::Ref<Eigen::MatrixXf> > lu(a);
+  const auto& p = lu.permutationP().indices();
+  pivots_.assign(p.data(), p.data() + p.size());
+  lu_ = std::move(a);
+}
+
+Eigen::VectorXd FloatLu::solve(const Eigen::Ref<const Eigen::VectorXd>& b) const {
+  if (b.rows() != n_) throw std::invalid_argument("FloatLu: right-hand side of wrong size");
+  Eigen::VectorXf x(n_);
+  for (Eigen::Index i = 0; i < n_; ++i) x[pivots_[static_cast<std::size_t>(i)]] = float(b[i]);
+  lu_.triangularView<Eigen::UnitLower>().solveInPlace(x);
+  lu_.triangularView<Eigen::Upper>().solveInPlace(x);
+  return x.cast<double>();
 }
 
 #endif

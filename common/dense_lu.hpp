@@ -36,4 +36,24 @@ class DenseLu {
   std::vector<int> pivots_;
 };
 
+/// The same LU in single precision, for preconditioners only (the steady solve's s I - J_p):
+/// half the memory and time of DenseLu (level 3, n = 7686, 2 cores: sgetrf 2.4 s against
+/// dgetrf 4.5 s, a solve 18 ms against 36 ms). Its solves carry the float rounding times
+/// the condition number, which GMRES, iterating on the exact operator, absorbs; never use it
+/// where the solution itself is the answer.
+class FloatLu {
+ public:
+  FloatLu() = default;
+  /// Factors a (square), in place.
+  void compute(Eigen::MatrixXf a);
+  /// A^-1 b, rounded through single precision.
+  Eigen::VectorXd solve(const Eigen::Ref<const Eigen::VectorXd>& b) const;
+  Eigen::Index rows() const { return n_; }
+
+ private:
+  Eigen::Index n_ = 0;
+  Eigen::MatrixXf lu_;
+  std::vector<int> pivots_;
+};
+
 }  // namespace capsule::common

@@ -51,9 +51,10 @@ class KrylovStep {
   KrylovStep(const KrylovStep&) = delete;
   KrylovStep& operator=(const KrylovStep&) = delete;
 
+  // In single precision (FloatLu): a preconditioner, half the time and memory of double.
   void factor(const Eigen::MatrixXd& jp, double shift) {
-    Eigen::MatrixXd p = -jp;
-    p.diagonal().array() += shift;
+    Eigen::MatrixXf p = (-jp).cast<float>();
+    p.diagonal().array() += static_cast<float>(shift);
     lu_.compute(std::move(p));
     shift_ = shift;
   }
@@ -104,7 +105,7 @@ class KrylovStep {
   SUNContext ctx_ = nullptr;
   N_Vector x_ = nullptr, b_ = nullptr;
   SUNLinearSolver ls_ = nullptr;
-  DenseLu lu_;
+  FloatLu lu_;
   double shift_ = 0;
   const VectorXd* y_ = nullptr;
   const VectorXd* g0_ = nullptr;

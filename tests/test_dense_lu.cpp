@@ -1,6 +1,7 @@
 // The dense LU of the 3D model's large matrices (common/dense_lu.hpp), whichever backend the
 // build found: solves to the accuracy its condition number allows, several right-hand sides
-// at once, and keeps the row pivoting (a matrix that needs it).
+// at once, and keeps the row pivoting (a matrix that needs it); and its single-precision
+// sibling for preconditioners.
 #include "common/dense_lu.hpp"
 
 #include <gtest/gtest.h>
@@ -52,4 +53,24 @@ TEST(DenseLu, PivotsRows) {
   const DenseLu lu(a);
   EXPECT_LT((lu.solve(a * x) - x).norm(), 1e-14);
   EXPECT_EQ(lu.rows(), 3);
+}
+
+TEST(FloatLu, SolvesToSinglePrecisionTimesTheConditionNumber) {
+  using capsule::common::FloatLu;
+  for (const double cond : {1e2, 1e4}) {
+    const Eigen::MatrixXd a = conditioned(400, cond);
+    const Eigen::VectorXd x = Eigen::VectorXd::LinSpaced(400, -1.0, 2.0);
+    FloatLu lu;
+    lu.compute(a.cast<float>());
+    const double err = (lu.solve(a * x) - x).norm() / x.norm();
+    // Single precision (1.2e-7), with the same allowance for growth as DenseLu's test; and
+    // visibly not double: a preconditioner, not a solver.
+    EXPECT_LT(err, 100.0 * cond * 1.2e-7) << "cond " << cond;
+    EXPECT_GT(err, 1e3 * cond * 2.2e-16) << "cond " << cond;
+  }
+  FloatLu p;
+  Eigen::MatrixXf a(3, 3);
+  a << 0, 2, 1, 1, 1, 0, 3, 0, 1;  // needs pivoting
+  p.compute(a);
+  EXPECT_LT((p.solve(Eigen::Vector3d(-1, -1, 6)) - Eigen::Vector3d(1, -2, 3)).norm(), 1e-5);
 }
