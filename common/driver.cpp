@@ -76,10 +76,13 @@ void keep_message(int, const char*, const char*, char* msg, void* data) {
   *static_cast<std::string*>(data) = msg;
 }
 
-// A direct SUNLinearSolver on a blocked, multithreaded partial-pivoting LU (DenseLu): SUNDIALS'
-// own dense LU is unblocked, and at 3 x 642 unknowns (3D level 2) it dominated the run.
+// A direct SUNLinearSolver on a blocked, multithreaded partial-pivoting LU: SUNDIALS' own
+// dense LU is unblocked, and at 3 x 642 unknowns (3D level 2) it dominated the run. In single
+// precision (FloatLu): the matrix is I - gamma J of the modified Newton iteration, whose J (the
+// 3D model's leaves out the wall) is far less exact than float, and the error test does not
+// depend on it; half the time and memory of double (level 3: 2.4 s against 4.5 s).
 struct BlockedLuContent {
-  DenseLu lu;
+  FloatLu lu;
 };
 SUNLinearSolver blocked_lu_solver(SUNContext ctx) {
   SUNLinearSolver ls = SUNLinSolNewEmpty(ctx);
@@ -88,8 +91,7 @@ SUNLinearSolver blocked_lu_solver(SUNContext ctx) {
   ls->ops->setup = [](SUNLinearSolver s, SUNMatrix a) -> int {
     const auto n = static_cast<Eigen::Index>(SUNDenseMatrix_Rows(a));
     static_cast<BlockedLuContent*>(s->content)
-        ->lu.compute(
-            Eigen::MatrixXd(Eigen::Map<const Eigen::MatrixXd>(SUNDenseMatrix_Data(a), n, n)));
+        ->lu.compute(Eigen::Map<const Eigen::MatrixXd>(SUNDenseMatrix_Data(a), n, n).cast<float>());
     return 0;
   };
   ls->ops->solve = [](SUNLinearSolver s, SUNMatrix, N_Vector x, N_Vector b, sunrealtype) -> int {

@@ -59,8 +59,9 @@ double peak_flops(int cores) {
 void bench_threed_pore(bool quick) {
   std::printf("\n3D pore, reference case a/R = 1.1, Ca = 0.05, 2 threads (times in ms; LU by %s)\n",
               common::DenseLu::backend());
-  std::printf("  %5s %6s %6s %9s %9s %9s %9s %9s %9s %9s %9s\n", "level", "nodes", "wall",
-              "membrane", "assembly", "wall_sol", "capsule", "rhs", "jacobian", "lu", "step");
+  std::printf("  %5s %6s %6s %7s %9s %9s %9s %9s %9s %9s %9s %9s %9s\n", "level", "nodes", "wall",
+              "sectors", "setup", "membrane", "assembly", "wall_sol", "capsule", "rhs", "jacobian",
+              "lu", "step");
   omp_set_num_threads(2);
   for (int level = 2; level <= (quick ? 2 : 3); ++level) {
     common::Scene s;
@@ -69,7 +70,7 @@ void bench_threed_pore(bool quick) {
     s.threads = 2;
     auto t0 = clock_type::now();
     const threed::Model m(threed::model_options(s));
-    const double setup_s = seconds_since(t0);  // meshes and the wall LU, once per run
+    const double setup_s = seconds_since(t0);  // meshes and the wall's factors, once per run
     const threed::Points x = m.initial_positions();
     const int reps = level == 2 ? 10 : 3;
     threed::RhsSplit split;
@@ -87,14 +88,16 @@ void bench_threed_pore(bool quick) {
     s.quiet = true;
     const common::RunResult r = threed::run(s);
     const double step_ms = 1e3 * (r.wall_seconds - setup_s) / static_cast<double>(r.steps);
-    std::printf("  %5d %6d %6d %9.2f %9.2f %9.2f %9.2f %9.2f %9.0f %9.0f %9.1f\n", level,
-                m.mesh().nodes(), m.wall().nodes(), 1e3 * split.membrane / reps,
-                1e3 * split.assembly / reps, 1e3 * split.wall_solve / reps,
-                1e3 * split.capsule_velocity / reps, rhs_ms, jac_ms, lu_ms, step_ms);
+    std::printf("  %5d %6d %6d %7d %9.0f %9.2f %9.2f %9.2f %9.2f %9.2f %9.0f %9.0f %9.1f\n", level,
+                m.mesh().nodes(), m.wall().nodes(), m.wall_sectors(), 1e3 * setup_s,
+                1e3 * split.membrane / reps, 1e3 * split.assembly / reps,
+                1e3 * split.wall_solve / reps, 1e3 * split.capsule_velocity / reps, rhs_ms, jac_ms,
+                lu_ms, step_ms);
   }
   std::printf(
       "  step: mean adaptive BDF step over the first 0.2 (level 2) or 0.005 (level 3) "
-      "ell / V, Jacobians and LUs included, set-up (wall LU) excluded\n");
+      "ell / V, Jacobians and LUs included, set-up excluded; setup: meshes and the wall's "
+      "self-block, factored by its sectors (threed/wall_solver.hpp)\n");
 }
 
 void bench_stokeslet(bool quick) {

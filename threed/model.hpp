@@ -71,6 +71,8 @@ class Model {
   /// Pore: centroid velocity and extra pressure drop of the last velocities() call.
   double last_centroid_velocity() const { return last_vo_; }
   double last_pressure_drop() const { return last_dp_; }
+  /// The sectors the wall's self-block is solved by (WallSolver::sectors; 0: no wall).
+  int wall_sectors() const { return wall_.nodes() ? wall_solver_.sectors() : 0; }
   const FlatMesh& wall() const { return wall_; }
   /// Node velocities at positions x (row-major n x 3, as the state).
   Points velocities(const Points& x) const;
