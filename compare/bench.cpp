@@ -59,9 +59,9 @@ double peak_flops(int cores) {
 void bench_threed_pore(bool quick) {
   std::printf("\n3D pore, reference case a/R = 1.1, Ca = 0.05, 2 threads (times in ms; LU by %s)\n",
               common::DenseLu::backend());
-  std::printf("  %5s %6s %6s %7s %9s %9s %9s %9s %9s %9s %9s %9s %9s\n", "level", "nodes", "wall",
-              "sectors", "setup", "membrane", "assembly", "wall_sol", "capsule", "rhs", "jacobian",
-              "lu", "step");
+  std::printf("  %5s %6s %6s %7s %9s %9s %9s %9s %9s %9s %9s %9s %9s %9s\n", "level", "nodes",
+              "wall", "sectors", "setup", "membrane", "assembly", "wall_sol", "capsule", "rhs",
+              "jacobian", "lu", "lu_float", "step");
   omp_set_num_threads(2);
   for (int level = 2; level <= (quick ? 2 : 3); ++level) {
     common::Scene s;
@@ -83,20 +83,25 @@ void bench_threed_pore(bool quick) {
     t0 = clock_type::now();
     const common::DenseLu lu(j);
     const double lu_ms = 1e3 * seconds_since(t0);
+    t0 = clock_type::now();
+    common::FloatLu lu_float;  // what the BDF steps and the steady solve's preconditioner use
+    lu_float.compute(j.cast<float>());
+    const double lu_float_ms = 1e3 * seconds_since(t0);
     // Mean adaptive BDF step of the start (Jacobians and LUs included), set-up excluded.
     s.t_end = level == 2 ? 0.2 : 0.005;
     s.quiet = true;
     const common::RunResult r = threed::run(s);
     const double step_ms = 1e3 * (r.wall_seconds - setup_s) / static_cast<double>(r.steps);
-    std::printf("  %5d %6d %6d %7d %9.0f %9.2f %9.2f %9.2f %9.2f %9.2f %9.0f %9.0f %9.1f\n", level,
-                m.mesh().nodes(), m.wall().nodes(), m.wall_sectors(), 1e3 * setup_s,
+    std::printf("  %5d %6d %6d %7d %9.0f %9.2f %9.2f %9.2f %9.2f %9.2f %9.0f %9.0f %9.0f %9.1f\n",
+                level, m.mesh().nodes(), m.wall().nodes(), m.wall_sectors(), 1e3 * setup_s,
                 1e3 * split.membrane / reps, 1e3 * split.assembly / reps,
                 1e3 * split.wall_solve / reps, 1e3 * split.capsule_velocity / reps, rhs_ms, jac_ms,
-                lu_ms, step_ms);
+                lu_ms, lu_float_ms, step_ms);
   }
   std::printf(
       "  step: mean adaptive BDF step over the first 0.2 (level 2) or 0.005 (level 3) "
-      "ell / V, Jacobians and LUs included, set-up excluded; setup: meshes and the wall's "
+      "ell / V, Jacobians and LUs included, set-up excluded; lu: double, lu_float: single "
+      "precision (the BDF steps' and the steady solve's); setup: meshes and the wall's "
       "self-block, factored by its sectors (threed/wall_solver.hpp)\n");
 }
 
