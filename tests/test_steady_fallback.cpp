@@ -1,7 +1,8 @@
 // Where the time stepping after a failed steady solve starts (common/steady_solve.hpp,
 // drive_scene): at a first guess that is a state of the flow (a coarser mesh's verified
 // steady shape), else at the model's initial state. A relaxation toy, y' = c - y, whose steady
-// solve always fails (it has no steady drift), so that the fallback always runs.
+// solve always fails (it has no steady drift), so that the fallback always runs. And, with a
+// drift, that the verification run after a converged solve starts from the solve's Jacobian.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -117,4 +118,62 @@ TEST(SteadyFallback, ARunThatReachedTheTimeLimitIsNotRunAgain) {
   // The fallback's time stepping to t_end once (the same work as the plain run, plus the
   // failed solves' few evaluations), not a second time to the same end.
   EXPECT_LT(m.rhs_evaluations(), 1.5 * plain.rhs_evaluations());
+}
+
+namespace {
+
+// A relaxation of 12 unknowns at distinct rates, y_i' = r_i (1 + i - y_i), with a (zero) steady
+// drift, so that the steady solve converges and the stability check and the verification run
+// follow; it counts the model Jacobians it evaluates.
+class SolvableRelaxation final : public Toy {
+ public:
+  static constexpr int n = 12;
+  static double rate(int i) { return 1.0 + 0.5 * i; }
+  int state_size() const override { return n; }
+  std::vector<double> initial_state() const override { return std::vector<double>(n, 0.0); }
+  bool rhs(const double* y, double* ydot) override {
+    ++rhs_;
+    for (int i = 0; i < n; ++i) ydot[i] = rate(i) * (1.0 + i - y[i]);
+    return true;
+  }
+  bool jacobian(const double*, double* jac) override {
+    ++jacobians;
+    std::fill_n(jac, n * n, 0.0);
+    for (int i = 0; i < n; ++i) jac[i * n + i] = -rate(i);
+    return true;
+  }
+  double normal_velocity(const double*, const double* ydot) override {
+    double m = 0.0;
+    for (int i = 0; i < n; ++i) m = std::max(m, std::abs(ydot[i]));
+    return m;
+  }
+  bool steady_drift(const double*, double* drift) override {
+    std::fill_n(drift, n, 0.0);
+    return true;
+  }
+  bool add_steady_drift_jacobian(const double*, double*) override { return true; }
+  int jacobians = 0;
+};
+
+}  // namespace
+
+TEST(SteadyFallback, TheVerificationRunStartsFromTheSolvesJacobian) {
+  SolvableRelaxation m;
+  common::Integration how;
+  how.t_end = 40.0;
+  common::RunControl c;
+  c.first_guess.assign(SolvableRelaxation::n, 5.0);
+  common::SteadySolveReport report;
+  const common::DriverResult d =
+      common::steady_drive(m, how, c, "{}", c.first_guess, "a guess", report);
+  ASSERT_TRUE(report.solve.converged) << report.solve.note;
+  EXPECT_EQ(d.outcome, common::Outcome::Steady) << d.note;
+  EXPECT_TRUE(report.stable);
+  // The integrator asked for a Jacobian at its first step and got the solve's: the model
+  // evaluated only the solve's own (at 3D level 3 each one costs 8-9 s).
+  EXPECT_GE(d.jacobian_evaluations, 1);
+  EXPECT_EQ(report.verification_jacobians, d.jacobian_evaluations - 1);
+  EXPECT_EQ(m.jacobians, report.solve.jacobians + report.verification_jacobians);
+  EXPECT_EQ(report.verification_jacobians, 0);  // a linear toy needs no second one
+  EXPECT_GE(report.verification_factorizations, 1);
 }
