@@ -278,11 +278,14 @@ class SteadySolver {
 
  private:
   // The preconditioner for this step: J_p again when the last GMRES solve needed many
-  // iterations (at 3D level 3 a J_p and its LU cost 15 s, a GMRES iteration 0.34 s), a new
-  // LU when the shift moved by more than 3x.
+  // iterations and the state has moved by more than refresh_distance since J_p (at 3D level
+  // 3 a J_p costs 8-9 s and its LU 2.4 s, a GMRES iteration 0.3 s), a new LU when the shift
+  // moved by more than 3x.
   bool precondition() {
     const double shift = std::max(1.0 / dtau_, o_.shift_min);
-    if (jp_.size() == 0 || (!fresh_ && krylov_.last_iterations() > o_.krylov_max / 2)) {
+    const bool moved =
+        jp_.size() > 0 && (y_ - jp_state_).cwiseAbs().maxCoeff() > o_.refresh_distance;
+    if (jp_.size() == 0 || (!fresh_ && moved && krylov_.last_iterations() > o_.krylov_max / 2)) {
       if (!g_.preconditioner_matrix(y_, jp_)) return false;
       jp_state_ = y_;
       ++r_.jacobians, fresh_ = true;

@@ -48,6 +48,12 @@ struct SteadySolveOptions {
   double shift_min = 1e-2;  // preconditioner s >= shift_min (J_p may be singular)
   double forcing = 1e-2;    // GMRES: ||residual|| <= forcing ||G||
   int krylov_max = 60;
+  /// After a GMRES solve of more than krylov_max / 2 iterations J_p is evaluated again only
+  /// if the state has moved this far (max over the state, ell) since it was: 3D level 3,
+  /// reference case, at step 5 (5.7e-3 away) GMRES failed in 120 iterations on the old J_p
+  /// and needed 47 on a fresh one; at step 6 (2.7e-4 away) the old one needed 44, as the
+  /// fresh one had (one Jacobian and LU fewer, 11 s).
+  double refresh_distance = 1e-3;
   StabilityMethod stability_method = StabilityMethod::Davidson;
   /// Keep the last model Jacobian in the result (SteadySolveResult::model_jacobian; n^2
   /// doubles, 470 MB at 3D level 3: off for the many solves of a branch continuation).
