@@ -370,8 +370,9 @@ class SteadySolver {
   // quotients, which the model cannot take back out).
   void keep_model_jacobian() {
     jp_ *= -1.0;
-    if (!m_.add_steady_drift_jacobian(jp_state_.data(), jp_.data())) return;
+    const bool added = m_.add_steady_drift_jacobian(jp_state_.data(), jp_.data());
     jp_ *= -1.0;
+    if (!added) return;
     r_.model_jacobian = std::make_shared<const Eigen::MatrixXd>(std::move(jp_));
     r_.jacobian_state.assign(jp_state_.data(), jp_state_.data() + n_);
   }
