@@ -117,7 +117,7 @@ double memory_estimate(const ModelOptions& o) {
   double wall = 0.0;
   if (o.scene == SceneKind::Pore) {
     const FlatMesh m = pore_wall(o.wall);
-    wall = WallSolver::factor_bytes(3.0 * m.nodes(), m.rotations);
+    wall = WallSolver::factor_bytes(3.0 * m.nodes(), WallSolver::sectors_of(m));
   }
   // The factored wall self-block (its assembly rows are gone before the first Jacobian), and
   // about five n x n matrices alive at once in the Jacobian set-up (calibrated: level 3,

@@ -14,14 +14,13 @@ Eigen::Matrix3d turn_about_z(double angle) {
   return Eigen::AngleAxisd(angle, Eigen::Vector3d::UnitZ()).toRotationMatrix();
 }
 
-// Whether the mesh carries a usable symmetry of `rotations` sectors.
-int usable_sectors(const FlatMesh& w) {
+}  // namespace
+
+int WallSolver::sectors_of(const FlatMesh& w) {
   const bool ok =
       w.rotations > 1 && w.ring > 0 && w.ring % w.rotations == 0 && w.nodes() % w.ring == 0;
   return ok ? w.rotations : 1;
 }
-
-}  // namespace
 
 double WallSolver::factor_bytes(double unknowns, int sectors) {
   if (sectors <= 1) return 8.0 * unknowns * unknowns;
@@ -30,7 +29,7 @@ double WallSolver::factor_bytes(double unknowns, int sectors) {
   return 8.0 * c * c * (real + 4.0 * (blocks - real));
 }
 
-WallSolver::WallSolver(const FlatMesh& w) : m_(usable_sectors(w)) {
+WallSolver::WallSolver(const FlatMesh& w) : m_(sectors_of(w)) {
   const int n = w.nodes(), per = n / m_;
   c_ = 3 * per;
   node_.resize(n);
@@ -46,23 +45,31 @@ WallSolver::WallSolver(const FlatMesh& w) : m_(usable_sectors(w)) {
     for (int k = 0; k < rings; ++k)
       for (int j = 0; j < step; ++j) node_[J * per + k * step + j] = k * w.ring + J * step + j;
   for (int J = 0; J < m_; ++J) turn_.push_back(turn_about_z(2.0 * pi * J / m_));
-  const Eigen::MatrixXd rows =
-      flat_self_rows(w, std::vector<int>(node_.begin(), node_.begin() + per));
+  // w^(p J) for J < m, p <= m / 2: the transform's table, angles reduced mod 2 pi exactly.
+  cos_.resize(m_, m_ / 2 + 1), sin_.resize(m_, m_ / 2 + 1);
+  for (int J = 0; J < m_; ++J)
+    for (int p = 0; p <= m_ / 2; ++p) {
+      const double angle = 2.0 * pi * ((p * J) % m_) / m_;
+      cos_(J, p) = std::cos(angle), sin_(J, p) = std::sin(angle);
+    }
+  // Sector 0's rows, each node's column block turned once into A~(M) = A[0, M] R_M.
+  Eigen::MatrixXd rows = flat_self_rows(w, std::vector<int>(node_.begin(), node_.begin() + per));
+#pragma omp parallel for schedule(static)
+  for (int i = 0; i < n; ++i) {
+    const int M = i / per, node = node_[i];
+    rows.middleCols<3>(3 * node) = (rows.middleCols<3>(3 * node) * turn_[M]).eval();
+  }
   for (int p = 0; p <= m_ / 2; ++p) {
     const bool real = p == 0 || 2 * p == m_;
     Eigen::MatrixXd re = Eigen::MatrixXd::Zero(c_, c_), im;
     if (!real) im = Eigen::MatrixXd::Zero(c_, c_);
-    for (int M = 0; M < m_; ++M) {
-      const double angle = 2.0 * pi * ((p * M) % m_) / m_, cs = std::cos(angle),
-                   sn = std::sin(angle);
+    for (int M = 0; M < m_; ++M)
 #pragma omp parallel for schedule(static)
       for (int b = 0; b < per; ++b) {
-        // Column block b of A~(M) = A[sector 0, node b of sector M] R_M.
-        const Eigen::MatrixXd col = rows.middleCols<3>(3 * node_[M * per + b]) * turn_[M];
-        re.middleCols<3>(3 * b) += cs * col;
-        if (!real) im.middleCols<3>(3 * b) += sn * col;
+        const auto col = rows.middleCols<3>(3 * node_[M * per + b]);
+        re.middleCols<3>(3 * b) += cos_(M, p) * col;
+        if (!real) im.middleCols<3>(3 * b) += sin_(M, p) * col;
       }
-    }
     if (real) {
       block_.emplace_back(std::move(re));
     } else {
@@ -82,12 +89,9 @@ Eigen::VectorXd WallSolver::solve(const Eigen::VectorXd& b) const {
     for (int a = 0; a < per; ++a)
       ut.col(J).segment<3>(3 * a) = turn_[J].transpose() * b.segment<3>(3 * node_[J * per + a]);
   Eigen::MatrixXd ft = Eigen::MatrixXd::Zero(c_, m_);
-  Eigen::VectorXd cs(m_), sn(m_), rs(2 * c_);
+  Eigen::VectorXd rs(2 * c_);
   for (int p = 0; p <= m_ / 2; ++p) {
-    for (int J = 0; J < m_; ++J) {
-      const double angle = 2.0 * pi * ((p * J) % m_) / m_;
-      cs[J] = std::cos(angle), sn[J] = std::sin(angle);
-    }
+    const auto cs = cos_.col(p), sn = sin_.col(p);
     if (p == 0 || 2 * p == m_) {
       const Eigen::VectorXd x = block_[p].solve(ut * cs);
       ft.noalias() += x * cs.transpose();

@@ -35,6 +35,9 @@ class WallSolver {
   Eigen::VectorXd solve(const Eigen::VectorXd& b) const;
   /// The m of the header: the number of sectors (1: a plain dense LU).
   int sectors() const { return m_; }
+  /// The sectors a wall mesh is solved by: its `rotations` where its numbering holds them,
+  /// else 1.
+  static int sectors_of(const FlatMesh& wall);
   /// Bytes of the factors kept, for a wall of `unknowns` = 3 nodes with m sectors.
   static double factor_bytes(double unknowns, int sectors);
 
@@ -43,6 +46,7 @@ class WallSolver {
   int c_ = 0;                           // unknowns per sector
   std::vector<int> node_;               // node_[J * per + a]: node a of sector J
   std::vector<Eigen::Matrix3d> turn_;   // R_J
+  Eigen::MatrixXd cos_, sin_;           // (J, p): cos and sin of 2 pi p J / m
   std::vector<common::DenseLu> block_;  // p = 0 .. floor(m / 2)
 };
 
