@@ -527,4 +527,9 @@ void fill_from_driver(RunResult& r, DriverResult&& d) {
   }
 }
 
+double usable_memory_bytes() {
+  return 0.8 * static_cast<double>(::sysconf(_SC_PHYS_PAGES)) *
+         static_cast<double>(::sysconf(_SC_PAGESIZE));
+}
+
 }  // namespace capsule::common

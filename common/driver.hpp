@@ -45,6 +45,10 @@ class Dynamics {
   virtual bool rhs(const double* y, double* ydot) = 0;
   /// d(dy/dt)/dy, column-major state_size()^2, into jac; false as for rhs.
   virtual bool jacobian(const double* y, double* jac) = 0;
+  /// The same in single precision, for preconditioners, where the model builds it without a
+  /// double copy (3D level 4: the double Jacobian and its set-up are 3 x 7.5 GB); false
+  /// where the model has no such path (the caller then casts jacobian()).
+  virtual bool jacobian_float(const double* /*y*/, float* /*jac*/) { return false; }
   /// The sample of state y, or nullopt when it is not admissible (the run has diverged).
   virtual std::optional<SampleValues> sample(const double* y) = 0;
   /// The shape residual of the steady criterion `shape`: the largest normal velocity of the
@@ -60,9 +64,13 @@ class Dynamics {
   /// quantities of the motion (volume, centroid) to their initial values at unit rate; false
   /// where the scene has no steady solve.
   virtual bool steady_drift(const double* /*y*/, double* /*drift*/) { return false; }
-  /// Adds d(drift)/dy to jac (column-major state_size()^2); false: the solver takes
-  /// difference quotients of steady_drift instead.
-  virtual bool add_steady_drift_jacobian(const double* /*y*/, double* /*jac*/) { return false; }
+  /// d(drift)/dy = u v (u: state_size() x k, v: k x state_size(), k small: the drift acts
+  /// on a few integrals of the shape); false: the solver takes difference quotients of
+  /// steady_drift instead.
+  virtual bool steady_drift_jacobian(const double* /*y*/, Eigen::MatrixXd& /*u*/,
+                                     Eigen::MatrixXd& /*v*/) {
+    return false;
+  }
   /// Fields along which the model's Jacobian is neutral by a symmetry of the scene (rotation
   /// about the axis of the circular pore): left out of the stability check.
   virtual std::vector<std::vector<double>> neutral_modes(const double* /*y*/) { return {}; }
@@ -116,7 +124,15 @@ struct RunControl {
   /// mesh, interpolated): when the solve from it fails, time stepping starts there instead
   /// of at the initial shape (3D level 3 from t = 0 costs hours in the square pore).
   bool first_guess_is_flow_state = false;
+  /// Whether the model's time stepping fits in memory (3D level 4: its dense BDF matrices need
+  /// 49 GB, the steady solve's single-precision ones 8.7 GB). Without it `--steady` solves from
+  /// first_guess and checks stability by the eigenvalues, and runs no verification and no
+  /// time stepping to fall back on.
+  bool time_stepping = true;
 };
+
+/// The memory a run may plan for: 0.8 of the machine's physical memory, in bytes.
+double usable_memory_bytes();
 
 /// A model's integration defaults, for what RunControl leaves at 0.
 struct IntegrationDefaults {

@@ -48,9 +48,7 @@ nlohmann::json steady_solve_json(const SteadySolveReport& p) {
             {"note", s.stability.note},
             {"wall_seconds", number(s.stability.wall_seconds)}}},
           {"verification",
-           {{"method",
-             "BDF run from the solution perturbed along the least stable mode; steady by the "
-             "run's criterion and back within twice the perturbation"},
+           {{"method", p.verification_method},
             {"perturbation", p.perturbation},
             {"outcome", p.verification},
             {"residual", number(p.verification_residual)},

@@ -79,8 +79,9 @@ struct SteadySolveResult {
   SteadyStability stability;
   /// SteadySolveOptions::keep_jacobian: the model Jacobian d(dy/dt)/dy of the last
   /// preconditioner, evaluated at jacobian_state (an iterate near the solution), for the
-  /// verification run's first step (a 3D level-3 Jacobian costs 8-9 s). Null otherwise.
-  std::shared_ptr<const Eigen::MatrixXd> model_jacobian;
+  /// verification run's first step (a 3D level-3 Jacobian costs 8-9 s), in the single
+  /// precision of the preconditioner. Null otherwise.
+  std::shared_ptr<const Eigen::MatrixXf> model_jacobian;
   std::vector<double> jacobian_state;
 };
 
@@ -91,7 +92,8 @@ struct SteadySolveReport {
   /// Verification: a BDF run from the solution, perturbed along the least stable mode by
   /// `perturbation` (max node displacement, ell), must be steady by the run's criterion.
   double perturbation = 0;
-  std::string verification;  // "steady", or the outcome it ended with
+  std::string verification;         // "steady", or the outcome it ended with, or "not run"
+  std::string verification_method;  // what verified it (or why nothing did)
   double verification_residual = NAN;
   double verification_displacement = NAN;  // max |y(end) - y*| over the state
   /// Its cost: model Jacobians evaluated (besides the solve's last one, handed over), LUs,

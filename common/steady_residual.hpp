@@ -3,6 +3,8 @@
 // continuation (steady_branch.hpp); internal to common/.
 
 #include <Eigen/Dense>
+#include <algorithm>
+#include <type_traits>
 #include <vector>
 
 #include "common/driver.hpp"
@@ -36,12 +38,28 @@ class SteadyResidual {
     for (const Eigen::VectorXd& u : pins_) g -= u.dot(y - y0_) * u;
     return g.allFinite();
   }
-  /// J_p = the model's Jacobian plus the drift's (difference quotients: the drift is cheap,
-  /// integrals over the surface, no boundary-integral solve).
-  bool preconditioner_matrix(const Eigen::VectorXd& y, Eigen::MatrixXd& jp) {
+  /// J_p = the model's Jacobian plus the drift's (its low-rank factors, or difference
+  /// quotients: the drift is cheap, integrals over the surface, no boundary-integral solve).
+  /// In double (the branch continuation's bordered preconditioner) or single precision (the
+  /// steady solve's), the latter by the model's own single-precision path where it has one.
+  template <class Matrix>
+  bool preconditioner_matrix(const Eigen::VectorXd& y, Matrix& jp) {
+    using Scalar = typename Matrix::Scalar;
     jp.resize(n_, n_);
-    if (!m_.jacobian(y.data(), jp.data())) return false;
-    if (m_.add_steady_drift_jacobian(y.data(), jp.data())) return jp.allFinite();
+    if constexpr (std::is_same_v<Scalar, float>) {
+      if (!m_.jacobian_float(y.data(), jp.data())) {
+        Eigen::MatrixXd j(n_, n_);
+        if (!m_.jacobian(y.data(), j.data())) return false;
+        jp = j.cast<float>();
+      }
+    } else if (!m_.jacobian(y.data(), jp.data())) {
+      return false;
+    }
+    Eigen::MatrixXd u, v;
+    if (m_.steady_drift_jacobian(y.data(), u, v)) {
+      add_product(u, v, jp);
+      return jp.allFinite();
+    }
     Eigen::VectorXd d0(n_), d1(n_), yh = y;
     if (!m_.steady_drift(y.data(), d0.data())) return false;
     for (int j = 0; j < n_; ++j) {
@@ -50,9 +68,21 @@ class SteadyResidual {
       const bool ok = m_.steady_drift(yh.data(), d1.data());
       yh[j] = y[j];
       if (!ok) return false;
-      jp.col(j) += (d1 - d0) / h;
+      jp.col(j) += ((d1 - d0) / h).template cast<Scalar>();
     }
     return jp.allFinite();
+  }
+  /// jp += sign u v, by blocks of columns (u v is dense: n x n doubles at once would double
+  /// the memory of a single-precision jp).
+  template <class Matrix>
+  static void add_product(const Eigen::MatrixXd& u, const Eigen::MatrixXd& v, Matrix& jp,
+                          double sign = 1.0) {
+    using Scalar = typename Matrix::Scalar;
+    const Eigen::Index n = jp.cols(), block = 256;
+    for (Eigen::Index c = 0; c < n; c += block) {
+      const Eigen::Index w = std::min(block, n - c);
+      jp.middleCols(c, w) += (sign * (u * v.middleCols(c, w))).template cast<Scalar>();
+    }
   }
   Dynamics& model() { return m_; }
 

@@ -52,8 +52,8 @@ class KrylovStep {
   KrylovStep& operator=(const KrylovStep&) = delete;
 
   // In single precision (FloatLu): a preconditioner, half the time and memory of double.
-  void factor(const Eigen::MatrixXd& jp, double shift) {
-    Eigen::MatrixXf p = (-jp).cast<float>();
+  void factor(const Eigen::MatrixXf& jp, double shift) {
+    Eigen::MatrixXf p = -jp;
     p.diagonal().array() += static_cast<float>(shift);
     lu_.compute(std::move(p));
     shift_ = shift;
@@ -75,8 +75,12 @@ class KrylovStep {
     const int flag = SUNLinSolSolve(ls_, nullptr, x_, b_, tol);
     iterations_ += SUNLinSolNumIters(ls_);
     d = Eigen::Map<const VectorXd>(N_VGetArrayPointer(x_), n_);
-    return flag == SUNLS_SUCCESS && !eval_failed_ && d.allFinite();
+    const bool usable = !eval_failed_ && d.allFinite();
+    reduced_ = usable && flag == SUNLS_RES_REDUCED;
+    return usable && flag == SUNLS_SUCCESS;
   }
+  /// The last solve did not reach its tolerance but reduced the linear residual.
+  bool reduced() const { return reduced_; }
   int iterations() const { return iterations_; }
   int last_iterations() const { return SUNLinSolNumIters(ls_); }
 
@@ -111,7 +115,7 @@ class KrylovStep {
   const VectorXd* g0_ = nullptr;
   VectorXd gh_;
   double dtau_ = 1;
-  bool eval_failed_ = false;
+  bool eval_failed_ = false, reduced_ = false;
   int iterations_ = 0;
 };
 
@@ -226,12 +230,12 @@ SteadyStability stability(KrylovStep& k, const VectorXd& y, const VectorXd& g,
   s.rightmost = d.eigenvalues.front().real();
   s.least_stable_mode.assign(d.least_stable_mode.data(),
                              d.least_stable_mode.data() + d.least_stable_mode.size());
-  char buf[260];
+  char buf[280];
   std::snprintf(buf, sizeof buf,
                 "the %zu rightmost eigenvalues of the exact Jacobian (Davidson preconditioned by "
-                "I - J_p: %d right-hand sides, Ritz residual %.1e), %zu neutral mode(s) projected "
-                "out",
-                d.eigenvalues.size(), d.products, d.residual, neutral.size());
+                "s I - J_p, s = %.2g: %d right-hand sides, Ritz residual %.1e), %zu neutral "
+                "mode(s) projected out",
+                d.eigenvalues.size(), k.shift(), d.products, d.residual, neutral.size());
   s.note = buf;
   return s;
 }
@@ -286,24 +290,47 @@ class SteadySolver {
     const bool moved =
         jp_.size() > 0 && (y_ - jp_state_).cwiseAbs().maxCoeff() > o_.refresh_distance;
     if (jp_.size() == 0 || (!fresh_ && moved && krylov_.last_iterations() > o_.krylov_max / 2)) {
+      const auto begun = Clock::now();
       if (!g_.preconditioner_matrix(y_, jp_)) return false;
       jp_state_ = y_;
       ++r_.jacobians, fresh_ = true;
+      const double built = seconds_since(begun);
       krylov_.factor(jp_, shift), ++r_.factorizations;
+      report_setup("Jacobian J_p", built, begun);
     } else if (shift > 3.0 * krylov_.shift() || shift < krylov_.shift() / 3.0) {
+      const auto begun = Clock::now();
       krylov_.factor(jp_, shift), ++r_.factorizations;
+      report_setup("", 0.0, begun);
     }
     return true;
+  }
+
+  // A progress line for a new preconditioner (3D level 4: J_p about a minute, its LU 95 s).
+  void report_setup(const char* what, double built, Clock::time_point begun) const {
+    if (!o_.progress) return;
+    char line[160];
+    if (*what)
+      std::snprintf(line, sizeof line, "steady: %s %.0f s, LU of s I - J_p (s = %.2g) %.0f s", what,
+                    built, krylov_.shift(), seconds_since(begun) - built);
+    else
+      std::snprintf(line, sizeof line, "steady: LU of s I - J_p (s = %.2g) %.0f s", krylov_.shift(),
+                    seconds_since(begun));
+    o_.progress(line);
   }
 
   // One pseudo-time step, or its rejection (a stale preconditioner is renewed first, then
   // the step shortened).
   void step() {
     const bool solved = krylov_.solve(y_, gy_, dtau_, o_.forcing * gy_.norm(), d_);
+    // A GMRES solve that stopped short of its tolerance but reduced the linear residual still
+    // gives a step, taken only if it lowers ||G|| (inexact Newton): 3D level 4, residual
+    // 5e-6, GMRES stopped at 120 iterations four times, J_p renewed and dtau quartered
+    // in vain, 600 s.
+    const bool partial = !solved && krylov_.reduced();
     bool accepted = false;
-    if (solved) {
+    if (solved || partial) {
       yn_ = y_ + d_;
-      accepted = g_(yn_, gn_) && gn_.norm() <= 4.0 * gy_.norm();
+      accepted = g_(yn_, gn_) && gn_.norm() <= (solved ? 4.0 : 1.0) * gy_.norm();
     }
     if (!accepted) {
       ++r_.rejected_steps;
@@ -345,8 +372,11 @@ class SteadySolver {
       if (jp_.size() == 0) {
         r_.stability.note = "the model Jacobian failed at the solution";
       } else {
-        if (krylov_.shift() != 1.0 || r_.factorizations == 0)
-          krylov_.factor(jp_, 1.0), ++r_.factorizations;
+        // The last factorization, whatever its shift, preconditions the stability check:
+        // at 3D level 3 with s = 0.01 Davidson needed 82 right-hand sides, with a new LU at
+        // s = 1 79 (rightmost 0.0080 and 0.0077, Ritz residuals 3e-3 and 5e-3); at level 4
+        // that LU costs 95 s.
+        if (r_.factorizations == 0) krylov_.factor(jp_, 1.0), ++r_.factorizations;
         const auto checked = Clock::now();
         r_.stability = stability(krylov_, y_, gy_, neutral_basis(m_, y_), o_.stability_method);
         r_.stability.wall_seconds = seconds_since(checked);
@@ -365,15 +395,14 @@ class SteadySolver {
     return r_;
   }
 
-  // J_p less the drift's Jacobian is the model's: -((-J_p) + D) = J_p - D exactly in
-  // floating point. Only where the model adds D itself (else it came from difference
-  // quotients, which the model cannot take back out).
+  // J_p less the drift's Jacobian is the model's (in single precision: the BDF's Newton
+  // iteration needs only an approximate Jacobian). Only where the model has D's factors
+  // (else D came from difference quotients, which are not kept).
   void keep_model_jacobian() {
-    jp_ *= -1.0;
-    const bool added = m_.add_steady_drift_jacobian(jp_state_.data(), jp_.data());
-    jp_ *= -1.0;
-    if (!added) return;
-    r_.model_jacobian = std::make_shared<const Eigen::MatrixXd>(std::move(jp_));
+    Eigen::MatrixXd u, v;
+    if (!m_.steady_drift_jacobian(jp_state_.data(), u, v)) return;
+    SteadyResidual::add_product(u, v, jp_, -1.0);
+    r_.model_jacobian = std::make_shared<const Eigen::MatrixXf>(std::move(jp_));
     r_.jacobian_state.assign(jp_state_.data(), jp_state_.data() + n_);
   }
 
@@ -385,8 +414,8 @@ class SteadySolver {
   VectorXd y_, gy_, yn_, gn_, d_;
   SteadyResidual g_;
   KrylovStep krylov_;
-  Eigen::MatrixXd jp_;
-  VectorXd jp_state_;  // where J_p was evaluated
+  Eigen::MatrixXf jp_;  // J_p in single precision: only the preconditioner's
+  VectorXd jp_state_;   // where J_p was evaluated
   SteadySolveResult r_;
   double dtau_ = o_.dtau0;
   double first_ = 0;    // the residual of the first guess
@@ -405,7 +434,7 @@ SteadyStability steady_stability(Dynamics& m, const std::vector<double>& y0,
   const VectorXd y = Eigen::Map<const VectorXd>(y0.data(), m.state_size());
   SteadyResidual g(m, y);
   VectorXd gy;
-  Eigen::MatrixXd jp;
+  Eigen::MatrixXf jp;
   SteadyStability s;
   if (!g(y, gy) || !g.preconditioner_matrix(y, jp)) {
     s.note = "the state is outside the fluid, or the model Jacobian failed";
@@ -428,7 +457,7 @@ namespace {
 class StartingAt final : public Dynamics {
  public:
   StartingAt(Dynamics& m, std::vector<double> y0,
-             std::shared_ptr<const Eigen::MatrixXd> first_jacobian = nullptr)
+             std::shared_ptr<const Eigen::MatrixXf> first_jacobian = nullptr)
       : m_(m), y0_(std::move(y0)), first_jacobian_(std::move(first_jacobian)) {
     const int n = m_.state_size();
     if (first_jacobian_ && (first_jacobian_->rows() != n || first_jacobian_->cols() != n))
@@ -439,7 +468,8 @@ class StartingAt final : public Dynamics {
   bool rhs(const double* y, double* ydot) override { return m_.rhs(y, ydot); }
   bool jacobian(const double* y, double* jac) override {
     if (!first_jacobian_) return m_.jacobian(y, jac);
-    std::copy_n(first_jacobian_->data(), first_jacobian_->size(), jac);
+    const Eigen::Index n = first_jacobian_->rows();
+    Eigen::Map<Eigen::MatrixXd>(jac, n, n) = first_jacobian_->cast<double>();
     first_jacobian_.reset();
     handed_over_ = true;
     return true;
@@ -456,7 +486,7 @@ class StartingAt final : public Dynamics {
  private:
   Dynamics& m_;
   std::vector<double> y0_;
-  std::shared_ptr<const Eigen::MatrixXd> first_jacobian_;
+  std::shared_ptr<const Eigen::MatrixXf> first_jacobian_;
   bool handed_over_ = false;
 };
 
@@ -492,8 +522,14 @@ DriverResult steady_drive(Dynamics& m, const Integration& how, const RunControl&
   report = {};
   report.first_guess = first_guess;
   report.stability_threshold = kMarginalRate;
+  report.verification_method =
+      control.time_stepping
+          ? "BDF run from the solution perturbed along the least stable mode; steady by the "
+            "run's criterion and back within twice the perturbation"
+          : "none: the model's time stepping does not fit in memory; stable by the rightmost "
+            "eigenvalues of the exact Jacobian only (stability)";
   SteadySolveOptions keep = o;
-  keep.keep_jacobian = true;
+  keep.keep_jacobian = control.time_stepping;  // for the verification run's first step
   report.solve = solve_steady(m, y0, keep);
   const SteadySolveResult& s = report.solve;
   auto timed = [&](DriverResult d) {
@@ -511,6 +547,15 @@ DriverResult steady_drive(Dynamics& m, const Integration& how, const RunControl&
     return timed(single_state(m, s.state, Outcome::UnstableEquilibrium, note));
   }
   report.marginal = s.stability.rightmost > 0.0;
+  if (!control.time_stepping) {
+    // No BDF run fits in memory: the steady, linearly stable state is the answer, unverified.
+    report.verification = "not run";
+    return timed(single_state(m, s.state, Outcome::Steady,
+                              "steady solve: converged and linearly stable (rightmost eigenvalue " +
+                                  std::to_string(s.stability.rightmost) +
+                                  "); not verified by time stepping, which does not fit in "
+                                  "memory at this mesh"));
+  }
   // Verification: the time stepper from the solution, perturbed along the least stable mode.
   // Up to 1e-3 ell, above the BDF's own error over the run (a steady 3D level-2 state moved
   // 1.8e-4 in it), but small enough that the mode's own motion, |lambda| times the
@@ -618,6 +663,18 @@ DriverResult drive_scene(Dynamics& m, const Integration& how, const RunControl& 
   SteadySolveOptions o;
   o.progress = control.progress;
   report.emplace();
+  if (!control.time_stepping) {
+    // Nothing to fall back on: the solve from the given guess is the run. That guess is a
+    // coarser level's steady shape: Newton from the first step (every new shift s costs an
+    // LU, 95 s at 3D level 4).
+    if (control.first_guess.empty())
+      return single_state(m, m.initial_state(), Outcome::Diverged,
+                          "steady solve: no first guess, and time stepping to one does not fit "
+                          "in memory at this mesh");
+    o.dtau0 = 100.0;
+    return steady_drive(m, how, control, scene_to_json(s), control.first_guess,
+                        control.first_guess_name, *report, o);
+  }
   // No first guess: a short time-stepped run, which also puts the solve on the branch the flow
   // reaches (from the initial sphere at small Ca, where the membrane is stiff, pseudo-transient
   // continuation alone wandered: a/R = 0.9, Ca = 0.01, 80 steps without converging).

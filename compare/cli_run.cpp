@@ -176,8 +176,10 @@ class RunCommand final : public Subcommand {
     control.folder = out;
     control.restart_steps = restart_steps_;
     control.kill_after_checkpoints = kill_after_;
-    if (s.steady_solve && s.model == common::ModelKind::ThreeD &&
-        s.pore == common::PoreKind::Circle) {
+    // From level 4 on the circular pore too starts from the level below: from the
+    // axisymmetric shape the solve takes 6 pseudo-time steps, each new shift an LU of 95 s.
+    const bool sequenced = s.pore == common::PoreKind::Square || s.mesh >= 4;
+    if (s.steady_solve && s.model == common::ModelKind::ThreeD && !sequenced) {
       const bool guessed = use_axisym_first_guess(s, control);
       if (!s.quiet)
         std::fprintf(stderr, "%s\n",

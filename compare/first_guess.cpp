@@ -102,6 +102,7 @@ FirstGuess coarse_first_guess(const common::Scene& s,
     control.progress = [&](const std::string& line) {
       progress("level " + std::to_string(c.mesh) + ": " + line);
     };
+  if (c.pore == common::PoreKind::Circle) use_axisym_first_guess(c, control);
   const common::RunResult r = threed::run(c, control);
   g.wall_seconds = r.wall_seconds;
   if (r.outcome != common::Outcome::Steady) return g;

@@ -1,8 +1,9 @@
 #pragma once
-// First guesses of the 3D steady solve (DESIGN section 12): in the circular pore the
-// axisymmetric steady shape, mapped onto the 3D mesh material point by material point;
-// elsewhere, from level 3 on, the steady shape one level coarser interpolated onto the mesh
-// (grid sequencing: the transient is time-stepped where it is cheap).
+// First guesses of the 3D steady solve (DESIGN section 12): in the circular pore up to level 3
+// the axisymmetric steady shape, mapped onto the 3D mesh material point by material point;
+// in the square pore from level 3 on, and in the circular one from level 4 on, the steady
+// shape one level coarser interpolated onto the mesh (grid sequencing: the transient is
+// time-stepped where it is cheap, and at level 4 each Newton shift costs a 95-s LU).
 
 #include <functional>
 #include <string>
@@ -38,7 +39,8 @@ std::vector<double> refine_shape(int coarse, int fine, double a,
                                  const std::vector<double>& x_coarse);
 
 /// The verified steady shape of s at level s.mesh - 1 (its own `--steady` run, the wall mesh
-/// of that level) refined onto level s.mesh; empty state when that run does not end steady.
+/// of that level, in the circular pore from the axisymmetric guess) refined onto level s.mesh;
+/// empty state when that run does not end steady.
 /// Its progress lines, prefixed by the level, go to `progress` if given.
 FirstGuess coarse_first_guess(const common::Scene& s,
                               const std::function<void(const std::string&)>& progress = {});

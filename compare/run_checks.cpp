@@ -49,9 +49,13 @@ std::optional<common::ValidationError> resource_problem(const common::Scene& s) 
   }
   const double need = threed ? threed::memory_estimate(threed::model_options(s))
                              : axisym::memory_estimate(axisym::model_options(s));
-  const double have = 0.8 * static_cast<double>(::sysconf(_SC_PHYS_PAGES)) *
-                      static_cast<double>(::sysconf(_SC_PAGESIZE));
+  const double have = common::usable_memory_bytes();
   if (need <= have) return std::nullopt;
+  // `--steady` in 3D runs without time stepping where that alone does not fit (level 4).
+  const double steady_need = threed && s.scene == common::SceneKind::Pore
+                                 ? threed::steady_memory_estimate(threed::model_options(s))
+                                 : INFINITY;
+  if (s.steady_solve && steady_need <= have) return std::nullopt;
   // Name the parameter that makes the matrices large: the capsule mesh, or a wall refined
   // after a small capsule (axisym) or by --wall-mesh (3D).
   const double capsule_only = threed ? 8.0 * 6.0 * std::pow(state_size(s), 2.0)
@@ -66,6 +70,9 @@ std::optional<common::ValidationError> resource_problem(const common::Scene& s) 
   return common::ValidationError{
       parameter, value,
       "a case whose dense matrices fit in memory (this one needs about " + gigabytes(need) +
+          (std::isfinite(steady_need) && steady_need <= have && !s.steady_solve
+               ? ", or " + gigabytes(steady_need) + " with --steady"
+               : "") +
           ", the machine has " + gigabytes(have / 0.8) + ")"};
 }
 

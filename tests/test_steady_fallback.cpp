@@ -151,7 +151,10 @@ class SolvableRelaxation final : public Toy {
     std::fill_n(drift, n, 0.0);
     return true;
   }
-  bool add_steady_drift_jacobian(const double*, double*) override { return true; }
+  bool steady_drift_jacobian(const double*, Eigen::MatrixXd& u, Eigen::MatrixXd& v) override {
+    u = Eigen::MatrixXd::Zero(n, 1), v = Eigen::MatrixXd::Zero(1, n);  // the drift is zero
+    return true;
+  }
   int jacobians = 0;
 };
 
@@ -176,4 +179,30 @@ TEST(SteadyFallback, TheVerificationRunStartsFromTheSolvesJacobian) {
   EXPECT_EQ(m.jacobians, report.solve.jacobians + report.verification_jacobians);
   EXPECT_EQ(report.verification_jacobians, 0);  // a linear toy needs no second one
   EXPECT_GE(report.verification_factorizations, 1);
+}
+
+// Where time stepping does not fit in memory (3D level 4), `--steady` is the solve from the
+// given guess and its stability check: no verification run, nothing to fall back on, and
+// summary.json says it was not verified.
+TEST(SteadyFallback, WithoutTimeSteppingTheSolveIsStableButNotVerified) {
+  SolvableRelaxation m;
+  common::Integration how;
+  how.t_end = 40.0;
+  common::RunControl c;
+  c.time_stepping = false;
+  common::Scene s;
+  s.steady_solve = true;
+  std::optional<common::SteadySolveReport> report;
+  const common::DriverResult none = common::drive_scene(m, how, c, s, nullptr, report);
+  EXPECT_EQ(none.outcome, common::Outcome::Diverged);  // no guess, and no run to make one
+  EXPECT_LE(m.rhs_evaluations(), 1);                   // the one sample of the state it reports
+  c.first_guess.assign(SolvableRelaxation::n, 5.0);
+  const common::DriverResult d = common::drive_scene(m, how, c, s, nullptr, report);
+  ASSERT_TRUE(report->solve.converged) << report->solve.note;
+  EXPECT_EQ(d.outcome, common::Outcome::Steady) << d.note;
+  EXPECT_LT(report->solve.stability.rightmost, 0.0);
+  EXPECT_FALSE(report->stable);
+  EXPECT_EQ(report->verification, "not run");
+  EXPECT_EQ(d.linear_setups, 0);  // no BDF step was taken
+  for (int i = 0; i < SolvableRelaxation::n; ++i) EXPECT_NEAR(d.state[i], 1.0 + i, 1e-6);
 }

@@ -180,6 +180,9 @@ TEST(RunFolder, DamagedCheckpointIsRefusedAndKept) {
 TEST(RunFolder, CasesThatCannotRunAreRefusedUpFront) {
   const fs::path d = scratch("refused");
   expect_refused(run_capsule("run --quiet --model 3d --mesh 5 --out " + d.string()), "--mesh");
+  // --steady needs only single-precision J_p and its LU (level 5: about 121 GB).
+  expect_refused(run_capsule("run --quiet --model 3d --mesh 5 --steady --out " + d.string()),
+                 "--mesh");
   expect_refused(run_capsule("run --quiet --dt 1e-7 --out " + d.string()), "--dt");
   expect_refused(run_capsule("run --quiet --out ''"), "--out");
   expect_refused(run_capsule("run --quiet --resume ''"), "--resume");

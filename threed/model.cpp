@@ -112,19 +112,38 @@ Points Model::pore_velocities(const Points& x, RhsSplit* split) const {
   return v;
 }
 
+// The double rows of one block of Model::jacobian_float: 45 blocks at level 4.
+constexpr double kJacobianBlockBytes = 512e6;
+
+namespace {
+
+// Unknowns of the capsule (P2 nodes x 3) and the bytes of the factored wall self-block.
+double capsule_unknowns(const ModelOptions& o) {
+  return 3.0 * (10.0 * std::pow(4.0, o.level + 1) + 2.0);
+}
+double wall_factor_bytes(const ModelOptions& o) {
+  if (o.scene != SceneKind::Pore) return 0.0;
+  const FlatMesh m = pore_wall(o.wall);
+  return WallSolver::factor_bytes(3.0 * m.nodes(), WallSolver::sectors_of(m));
+}
+
+}  // namespace
+
 double memory_estimate(const ModelOptions& o) {
-  const double n = 3.0 * (10.0 * std::pow(4.0, o.level + 1) + 2.0);  // P2 nodes x 3
-  double wall = 0.0;
-  if (o.scene == SceneKind::Pore) {
-    const FlatMesh m = pore_wall(o.wall);
-    wall = WallSolver::factor_bytes(3.0 * m.nodes(), WallSolver::sectors_of(m));
-  }
+  const double n = capsule_unknowns(o);
   // The factored wall self-block (its assembly rows are gone before the first Jacobian), and
   // about five n x n matrices alive at once in the Jacobian set-up (calibrated: level 3,
   // n = 7686 and 3825 wall nodes, the wall as one dense block, estimated 3.41 GB, measured
   // 3.39 GB maximum resident size), plus the driver's copy of the Jacobian in use, kept
   // across restarts.
-  return wall + 8.0 * 6.0 * n * n;
+  return wall_factor_bytes(o) + 8.0 * 6.0 * n * n;
+}
+
+double steady_memory_estimate(const ModelOptions& o) {
+  const double n = capsule_unknowns(o);
+  // J_p and the LU of s I - J_p in single precision, and while J_p is built a block of
+  // double rows 4.3 times over (Model::jacobian_rows) plus 0.5 GB for the rest.
+  return wall_factor_bytes(o) + 2.0 * 4.0 * n * n + 4.3 * kJacobianBlockBytes + 0.5e9;
 }
 
 namespace {
@@ -148,27 +167,66 @@ void strided_transpose(const Eigen::MatrixXd& from, int c, Eigen::MatrixXd& to, 
 
 }  // namespace
 
-Eigen::MatrixXd Model::jacobian(const Points& x) const {
+Eigen::MatrixXd Model::jacobian_rows(const Points& x, const Eigen::SparseMatrix<double>& df,
+                                     int first, int count) const {
   // J = A M^-1 dF / (-8 pi Ca): A M^-1 by mass solves (M acts per component, symmetric),
   // then the product with the sparse dF, never a dense-dense product.
-  const Eigen::MatrixXd a = single_layer_matrix(mesh_, x, o_.quadrature);
+  const Eigen::MatrixXd a = single_layer_rows(mesh_, x, first, count, o_.quadrature);
   const int n = mesh_.nodes();
-  Eigen::MatrixXd am(3 * n, 3 * n);
+  const Eigen::Index w = 3 * count;
+  // The three components' column blocks, transposed, side by side: one mass solve (each
+  // factorises the mass matrix and evaluates the forces: 3 x 89 of them at level 4).
+  Eigen::MatrixXd cols(n, 3 * w), part(n, w);
   for (int c = 0; c < 3; ++c) {
-    Eigen::MatrixXd cols(n, 3 * n);  // column block of component c, transposed
-    strided_transpose(a, c, cols, false);
-    strided_transpose(fe_.mass_solve(x, cols), c, am, true);
+    strided_transpose(a, c, part, false);
+    cols.middleCols(c * w, w) = part;
   }
-  const Eigen::SparseMatrix<double> df = fe_.force_jacobian(x);
-  Eigen::MatrixXd j = (am * df) * (-1.0 / (8.0 * pi * o_.ca));
-  for (int i = 0; i < x.rows(); ++i) {
-    if (o_.scene == SceneKind::Shear) j(3 * i, 3 * i + 1) += 1.0;
+  cols = fe_.mass_solve(x, cols);
+  Eigen::MatrixXd am(w, 3 * n);
+  for (int c = 0; c < 3; ++c) {
+    part = cols.middleCols(c * w, w);
+    strided_transpose(part, c, am, true);
+  }
+  // am dF by chunks of rows on the threads: 2 rows x nnz(dF) flops, 1e11 at level 4, which
+  // Eigen's dense-sparse product does on one thread.
+  Eigen::MatrixXd j(w, 3 * n);
+  const double scale = -1.0 / (8.0 * pi * o_.ca);
+#pragma omp parallel for schedule(dynamic, 1)
+  for (Eigen::Index r0 = 0; r0 < w; r0 += 48) {
+    const Eigen::Index h = std::min<Eigen::Index>(48, w - r0);
+    j.middleRows(r0, h).noalias() = scale * (am.middleRows(r0, h) * df);
+  }
+  for (int r = 0; r < count; ++r) {
+    const int i = first + r, k = 3 * r;
+    if (o_.scene == SceneKind::Shear) j(k, 3 * i + 1) += 1.0;
     if (o_.scene == SceneKind::Extension)
-      j(3 * i, 3 * i) -= 0.5, j(3 * i + 1, 3 * i + 1) -= 0.5, j(3 * i + 2, 3 * i + 2) += 1.0;
+      j(k, 3 * i) -= 0.5, j(k + 1, 3 * i + 1) -= 0.5, j(k + 2, 3 * i + 2) += 1.0;
     if (o_.scene == SceneKind::Pore && o_.wall.shape == PoreShape::Circle)
-      j(3 * i + 2, 3 * i) -= 4.0 * x(i, 0), j(3 * i + 2, 3 * i + 1) -= 4.0 * x(i, 1);
+      j(k + 2, 3 * i) -= 4.0 * x(i, 0), j(k + 2, 3 * i + 1) -= 4.0 * x(i, 1);
   }
   return j;
+}
+
+Eigen::MatrixXd Model::jacobian(const Points& x) const {
+  return jacobian_rows(x, fe_.force_jacobian(x), 0, mesh_.nodes());
+}
+
+void Model::jacobian_float(const Points& x, float* out, int rows_per_block) const {
+  // Blocks of rows of about kJacobianBlockBytes in double: the whole double Jacobian with
+  // its set-up copies is about 3 x 7.5 GB at level 4.
+  const Eigen::SparseMatrix<double> df = fe_.force_jacobian(x);
+  const int n = mesh_.nodes();
+  const Eigen::Index size = 3 * static_cast<Eigen::Index>(n);
+  const int block =
+      rows_per_block > 0
+          ? rows_per_block
+          : std::max(64, static_cast<int>(kJacobianBlockBytes / (8.0 * 3.0 * 3.0 * size)));
+  Eigen::Map<Eigen::MatrixXf> j(out, size, size);
+  for (int first = 0; first < n; first += block) {
+    const int count = std::min(block, n - first);
+    j.middleRows(3 * static_cast<Eigen::Index>(first), 3 * count) =
+        jacobian_rows(x, df, first, count).cast<float>();
+  }
 }
 
 Points flux_weights(const SurfaceMesh& topology, const Points& x) {

@@ -56,6 +56,10 @@ struct RhsSplit {
 /// Checked before a run starts, so that a case that cannot fit is refused, not started.
 double memory_estimate(const ModelOptions& o);
 
+/// Bytes of a steady solve without time stepping (RunControl::time_stepping false): the wall's
+/// factors, J_p and its LU in single precision, the row blocks J_p is built from.
+double steady_memory_estimate(const ModelOptions& o);
+
 class Model {
  public:
   explicit Model(const ModelOptions& o);
@@ -85,10 +89,18 @@ class Model {
   /// frozen at x times the elastic load Jacobian, plus the gradient of v_inf. The wall and
   /// the centroid frame are left out (they do not carry the stiffness).
   Eigen::MatrixXd jacobian(const Points& x) const;
+  /// The same in single precision into out (column-major, n x n, n = state_size()), built
+  /// by blocks of rows: never a double n x n (3D level 4: 7.5 GB each, 49 GB for the whole
+  /// double set-up). For preconditioners. rows_per_block: capsule nodes per block (0: about
+  /// 256 MB of double rows).
+  void jacobian_float(const Points& x, float* out, int rows_per_block = 0) const;
   Points pore_velocities(const Points& x, RhsSplit* split = nullptr) const;
   long rhs_evaluations() const { return rhs_count_; }
 
  private:
+  // Rows 3 first ... 3 (first + count) - 1 of jacobian(x), with dF = force_jacobian(x).
+  Eigen::MatrixXd jacobian_rows(const Points& x, const Eigen::SparseMatrix<double>& df, int first,
+                                int count) const;
   ModelOptions o_;
   SurfaceMesh mesh_;
   MembraneFE fe_;

@@ -94,6 +94,12 @@ class ThreeDDynamics final : public common::Dynamics {
     std::copy(j.data(), j.data() + j.size(), jac);  // both column-major
     return true;
   }
+  bool jacobian_float(const double* y, float* jac) override {
+    if (!positions(y).allFinite()) return false;
+    m_.jacobian_float(positions(y), jac);
+    const Eigen::Index n = m_.state_size();
+    return Eigen::Map<const Eigen::MatrixXf>(jac, n, n).allFinite();
+  }
   std::optional<common::SampleValues> sample(const double* y) override {
     const Points x = positions(y);
     if (!x.allFinite()) return std::nullopt;
@@ -140,25 +146,21 @@ class ThreeDDynamics final : public common::Dynamics {
     return true;
   }
   // d(drift)/dy at a state of the right volume: -w w^T / |w|^2 (the gradient of V is w) and
-  // minus the centroid gradient on every node's component.
-  bool add_steady_drift_jacobian(const double* y, double* jac) override {
+  // minus the centroid gradient on every node's component: u v of rank 4.
+  bool steady_drift_jacobian(const double* y, Eigen::MatrixXd& u, Eigen::MatrixXd& v) override {
     if (!pore_) return false;
     SurfaceMesh m = m_.mesh();
     m.x = positions(y);
     const Points w = flux_weights(m, m.x);
     const std::array<Points, 3> gc = centroid_gradient(m, m.x);
     const Eigen::Index n = 3 * static_cast<Eigen::Index>(m.nodes());
-    Eigen::Map<Eigen::MatrixXd> j(jac, n, n);
-    // One rank-4 update j -= U V: row by row (the centroid terms, rows k, k + 3, ...) a
-    // column-major j is walked across, which cost about a second at level 3.
-    Eigen::MatrixXd u = Eigen::MatrixXd::Zero(n, 4), v(4, n);
+    u = Eigen::MatrixXd::Zero(n, 4), v.resize(4, n);
     v.row(0) = Eigen::Map<const Eigen::RowVectorXd>(w.data(), n);  // row-major: state order
-    u.col(0) = v.row(0).transpose() / w.squaredNorm();
+    u.col(0) = v.row(0).transpose() / -w.squaredNorm();
     for (int k = 0; k < 3; ++k) {
       v.row(1 + k) = Eigen::Map<const Eigen::RowVectorXd>(gc[k].data(), n);
-      for (Eigen::Index row = k; row < n; row += 3) u(row, 1 + k) = 1.0;
+      for (Eigen::Index row = k; row < n; row += 3) u(row, 1 + k) = -1.0;
     }
-    j.noalias() -= u * v;
     return true;
   }
   // The circular pore is symmetric about its axis: a rigid rotation about z is neutral.
@@ -296,6 +298,7 @@ common::RunResult run(const common::Scene& s, const RunControl& control,
   if (c.criteria.max_length > 1e8) c.criteria.max_length = 12.0;
   if (c.snapshot_interval <= 0.0) c.snapshot_interval = 1.0;
   if (s.quiet) c.progress = nullptr;
+  c.time_stepping = memory_estimate(model_options(s)) <= common::usable_memory_bytes();
 
   common::RunResult res;
   res.scene = s;

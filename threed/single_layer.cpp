@@ -297,16 +297,24 @@ Points evaluate(const SurfaceMesh& m, const Points& x, const Points& q, const Po
 
 }  // namespace
 
-Eigen::MatrixXd single_layer_matrix(const SurfaceMesh& m, const Points& x,
-                                    const SingleLayerOptions& o) {
+Eigen::MatrixXd single_layer_rows(const SurfaceMesh& m, const Points& x, int first, int count,
+                                  const SingleLayerOptions& o) {
   const common::TriangleRule& rule = common::dunavant(o.regular_degree);
   const int ne = m.elements(), nn = m.nodes();
   const Points zero = Points::Zero(nn, 3);
   std::vector<Element> els(ne);
   for (int e = 0; e < ne; ++e) els[e] = element(m, x, zero, e);
-  Eigen::MatrixXd a = Eigen::MatrixXd::Zero(3 * nn, 3 * nn);
+  // The far rule's samples once per element, not once per target and element (the same
+  // values: half the far-field cost of a level-4 Jacobian, 2 x 10^8 target-element pairs).
+  const int nr = rule.size();
+  std::vector<Sample> far(static_cast<std::size_t>(ne) * nr);
+#pragma omp parallel for schedule(static)
+  for (int e = 0; e < ne; ++e)
+    for (int k = 0; k < nr; ++k) far[e * nr + k] = sample(els[e], rule.p[k][0], rule.p[k][1]);
+  Eigen::MatrixXd a = Eigen::MatrixXd::Zero(3 * count, 3 * nn);
 #pragma omp parallel for schedule(dynamic, 8)
-  for (int i = 0; i < nn; ++i) {
+  for (int r = 0; r < count; ++r) {
+    const int i = first + r;
     const Eigen::Vector3d t = x.row(i).transpose();
     for (int e = 0; e < ne; ++e) {
       int local = -1;
@@ -316,13 +324,17 @@ Eigen::MatrixXd single_layer_matrix(const SurfaceMesh& m, const Points& x,
       if (local >= 0 || (els[e].centre - t).norm() < o.near_factor * els[e].radius) {
         accurate(els[e], t, local, o, rule, sink);
       } else {
-        for (int k = 0; k < rule.size(); ++k)
-          sink(sample(els[e], rule.p[k][0], rule.p[k][1]), rule.w[k]);
+        for (int k = 0; k < nr; ++k) sink(far[e * nr + k], rule.w[k]);
       }
-      for (int k = 0; k < 6; ++k) a.block<3, 3>(3 * i, 3 * m.tri[e][k]) += sink.m[k];
+      for (int k = 0; k < 6; ++k) a.block<3, 3>(3 * r, 3 * m.tri[e][k]) += sink.m[k];
     }
   }
   return a;
+}
+
+Eigen::MatrixXd single_layer_matrix(const SurfaceMesh& m, const Points& x,
+                                    const SingleLayerOptions& o) {
+  return single_layer_rows(m, x, 0, m.nodes(), o);
 }
 
 Points single_layer_at_nodes(const SurfaceMesh& mesh, const Points& x, const Points& q,

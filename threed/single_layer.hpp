@@ -34,6 +34,12 @@ Eigen::Vector3d stokeslet_sum(const PointSources& s, double tx, double ty, doubl
 Eigen::MatrixXd single_layer_matrix(const SurfaceMesh& mesh, const Points& x,
                                     const SingleLayerOptions& o = {});
 
+/// Rows 3 first ... 3 (first + count) - 1 of single_layer_matrix (the targets first ...
+/// first + count - 1), for operators too large to hold whole in double precision (3D level
+/// 4: 7.5 GB).
+Eigen::MatrixXd single_layer_rows(const SurfaceMesh& mesh, const Points& x, int first, int count,
+                                  const SingleLayerOptions& o = {});
+
 /// u at targets that are not nodes of the surface (inside, outside or near it).
 Points single_layer_at(const SurfaceMesh& mesh, const Points& x, const Points& q,
                        const Points& targets, const SingleLayerOptions& o = {});
