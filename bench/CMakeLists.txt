@@ -1,4 +1,8 @@
 # Standalone feasibility programs, not part of `capsule` (which links no GPL code).
+# velocity_smoothness: jumps of the 3D pore velocity under small shape changes (what the
+# steady solve's difference quotients see).
+add_executable(velocity_smoothness velocity_smoothness.cpp)
+target_link_libraries(velocity_smoothness PRIVATE capsule_threed)
 # hmatrix_feasibility: the 3D single layer as a hierarchical matrix (hmat-oss, GPL-2+), built
 # only where Debian's libhmat-oss-dev is installed.
 find_package(HMAT QUIET)
