@@ -512,6 +512,34 @@ DriverResult single_state(Dynamics& m, const std::vector<double>& y, Outcome out
   return d;
 }
 
+// The verification run's verdict: steady and back within twice the perturbation (verified),
+// or gone from the solution (an unstable equilibrium), or not steady by the criterion.
+void judge_verification(Dynamics& m, const std::vector<double>& solution, SteadySolveReport& report,
+                        DriverResult& d) {
+  // The displacement without the neutral motion (the slow rigid rotation about the axis of
+  // the circular pore that the discrete wall leaves and time stepping follows).
+  const int n = m.state_size();
+  VectorXd moved_by = Eigen::Map<const VectorXd>(d.state.data(), n) -
+                      Eigen::Map<const VectorXd>(solution.data(), n);
+  for (const VectorXd& u : neutral_basis(m, Eigen::Map<const VectorXd>(solution.data(), n)))
+    moved_by -= u.dot(moved_by) * u;
+  const double moved = moved_by.cwiseAbs().maxCoeff();
+  report.verification_displacement = moved;
+  if (d.outcome == Outcome::Steady && moved <= 2.0 * report.perturbation) {
+    report.stable = true;
+  } else if (moved > 2.0 * report.perturbation) {
+    d.outcome = Outcome::UnstableEquilibrium;
+    char note[200];
+    std::snprintf(note, sizeof note,
+                  "steady solve: the verification run left the solution (it moved %.2e ell from "
+                  "a perturbation of %.0e)",
+                  moved, report.perturbation);
+    d.note = note;
+  } else {
+    d.note = "steady solve: the verification run was not steady by the run's criterion";
+  }
+}
+
 }  // namespace
 
 DriverResult steady_drive(Dynamics& m, const Integration& how, const RunControl& control,
@@ -583,28 +611,7 @@ DriverResult steady_drive(Dynamics& m, const Integration& how, const RunControl&
   report.verification_jacobians = d.jacobian_evaluations - (from.handed_over() ? 1 : 0);
   report.verification_factorizations = d.linear_setups;
   report.verification_seconds = d.wall_seconds;
-  // The displacement without the neutral motion (the slow rigid rotation about the axis of
-  // the circular pore that the discrete wall leaves and time stepping follows).
-  const int n = m.state_size();
-  VectorXd moved_by =
-      Eigen::Map<const VectorXd>(d.state.data(), n) - Eigen::Map<const VectorXd>(s.state.data(), n);
-  for (const VectorXd& u : neutral_basis(m, Eigen::Map<const VectorXd>(s.state.data(), n)))
-    moved_by -= u.dot(moved_by) * u;
-  const double moved = moved_by.cwiseAbs().maxCoeff();
-  report.verification_displacement = moved;
-  if (d.outcome == Outcome::Steady && moved <= 2.0 * report.perturbation) {
-    report.stable = true;
-  } else if (moved > 2.0 * report.perturbation) {
-    d.outcome = Outcome::UnstableEquilibrium;
-    char note[200];
-    std::snprintf(note, sizeof note,
-                  "steady solve: the verification run left the solution (it moved %.2e ell from "
-                  "a perturbation of %.0e)",
-                  moved, report.perturbation);
-    d.note = note;
-  } else {
-    d.note = "steady solve: the verification run was not steady by the run's criterion";
-  }
+  judge_verification(m, s.state, report, d);
   return timed(std::move(d));
 }
 
