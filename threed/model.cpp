@@ -171,7 +171,7 @@ Eigen::MatrixXd Model::jacobian_rows(const Points& x, const Eigen::SparseMatrix<
                                      int first, int count) const {
   // J = A M^-1 dF / (-8 pi Ca): A M^-1 by mass solves (M acts per component, symmetric),
   // then the product with the sparse dF, never a dense-dense product.
-  const Eigen::MatrixXd a = single_layer_rows(mesh_, x, first, count, o_.quadrature);
+  Eigen::MatrixXd a = single_layer_rows(mesh_, x, first, count, o_.quadrature);
   const int n = mesh_.nodes();
   const Eigen::Index w = 3 * count;
   // The three components' column blocks, transposed, side by side: one mass solve (each
@@ -181,12 +181,14 @@ Eigen::MatrixXd Model::jacobian_rows(const Points& x, const Eigen::SparseMatrix<
     strided_transpose(a, c, part, false);
     cols.middleCols(c * w, w) = part;
   }
+  a.resize(0, 0);  // each of a, cols, am, j is a full block: at most about two and a third alive
   cols = fe_.mass_solve(x, cols);
   Eigen::MatrixXd am(w, 3 * n);
   for (int c = 0; c < 3; ++c) {
     part = cols.middleCols(c * w, w);
     strided_transpose(part, c, am, true);
   }
+  cols.resize(0, 0), part.resize(0, 0);
   // am dF by chunks of rows on the threads: 2 rows x nnz(dF) flops, 1e11 at level 4, which
   // Eigen's dense-sparse product does on one thread.
   Eigen::MatrixXd j(w, 3 * n);
