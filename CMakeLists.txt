@@ -24,7 +24,7 @@ endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Boost 1.74 REQUIRED)
-find_package(SUNDIALS 6.4 REQUIRED CONFIG COMPONENTS cvode arkode kinsol nvecserial sunmatrixdense sunlinsoldense sunlinsolspgmr)
+find_package(SUNDIALS 6.4 REQUIRED CONFIG COMPONENTS cvode arkode kinsol nvecserial sunmatrixdense sunlinsoldense sunlinsolspgmr sunlinsolspfgmr)
 find_package(spectra 1.0 REQUIRED CONFIG)
 set(HDF5_PREFER_PARALLEL FALSE)
 find_package(HDF5 REQUIRED COMPONENTS CXX)

@@ -7,7 +7,7 @@ target_link_libraries(capsule_common
   PUBLIC Eigen3::Eigen Boost::headers nlohmann_json::nlohmann_json
   PRIVATE HDF5::HDF5
   SUNDIALS::cvode SUNDIALS::arkode SUNDIALS::nvecserial SUNDIALS::sunmatrixdense
-  SUNDIALS::sunlinsoldense SUNDIALS::sunlinsolspgmr Spectra::Spectra)
+  SUNDIALS::sunlinsoldense SUNDIALS::sunlinsolspgmr SUNDIALS::sunlinsolspfgmr Spectra::Spectra)
 target_compile_definitions(capsule_common PRIVATE CAPSULE_VERSION="${CAPSULE_GIT_VERSION}")
 if(LAPACK_FOUND)
   target_compile_definitions(capsule_common PRIVATE CAPSULE_HAVE_LAPACK)

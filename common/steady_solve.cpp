@@ -6,7 +6,7 @@
 
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
-#include <sunlinsol/sunlinsol_spgmr.h>
+#include <sunlinsol/sunlinsol_spfgmr.h>
 
 #include <Spectra/GenEigsSolver.h>
 #include <Eigen/Dense>
@@ -28,16 +28,22 @@ double seconds_since(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
-// SUNDIALS' GMRES on (I / dtau - J) d = G, J d by difference quotients of G at y, right-
-// preconditioned by the LU of (s I - J_p).
+// SUNDIALS' flexible GMRES on (I / dtau - J) d = G, J d by difference quotients of G at y,
+// right-preconditioned by the LU of (s I - J_p). Flexible (SPFGMR keeps the preconditioned
+// vectors and returns d as their combination) because the single-precision LU is linear
+// only to its rounding times the condition number: plain GMRES applies it once more to the
+// combined Krylov vector, and at 3D level 4 (residual 1e-5, a step 300 times ||G||, mostly
+// along nearly neutral modes) the true linear residual was then 10 times the one GMRES
+// reported (1.9e-5 against 1.9e-6; with a double LU 2.1e-6, with SPFGMR 2.3e-6). At level 3
+// the same 171 iterations, the last steps' residuals as reported (2.26e-6, was 3.39e-6).
 class KrylovStep {
  public:
   KrylovStep(SteadyResidual& g, int n, int krylov_max) : g_(g), n_(n) {
     if (SUNContext_Create(nullptr, &ctx_) != 0) throw std::runtime_error("SUNContext_Create");
     x_ = N_VNew_Serial(n, ctx_);
     b_ = N_VNew_Serial(n, ctx_);
-    ls_ = SUNLinSol_SPGMR(x_, SUN_PREC_RIGHT, krylov_max, ctx_);
-    SUNLinSol_SPGMRSetMaxRestarts(ls_, 1);
+    ls_ = SUNLinSol_SPFGMR(x_, SUN_PREC_RIGHT, krylov_max, ctx_);
+    SUNLinSol_SPFGMRSetMaxRestarts(ls_, 1);
     SUNLinSolSetATimes(ls_, this, &KrylovStep::atimes);
     SUNLinSolSetPreconditioner(ls_, this, nullptr, &KrylovStep::psolve);
     SUNLinSolInitialize(ls_);
@@ -281,15 +287,11 @@ class SteadySolver {
   }
 
  private:
-  // The preconditioner for this step: J_p again when the last GMRES solve needed many
-  // iterations and the state has moved by more than refresh_distance since J_p (at 3D level
-  // 3 a J_p costs 8-9 s and its LU 2.4 s, a GMRES iteration 0.3 s), a new LU when the shift
-  // moved by more than 3x.
+  // The preconditioner for this step: J_p again when it has gone stale (renew_jacobian), a
+  // new LU when the shift moved by more than 3x.
   bool precondition() {
     const double shift = std::max(1.0 / dtau_, o_.shift_min);
-    const bool moved =
-        jp_.size() > 0 && (y_ - jp_state_).cwiseAbs().maxCoeff() > o_.refresh_distance;
-    if (jp_.size() == 0 || (!fresh_ && moved && krylov_.last_iterations() > o_.krylov_max / 2)) {
+    if (jp_.size() == 0 || renew_jacobian()) {
       const auto begun = Clock::now();
       if (!g_.preconditioner_matrix(y_, jp_)) return false;
       jp_state_ = y_;
@@ -303,6 +305,20 @@ class SteadySolver {
       report_setup("", 0.0, begun);
     }
     return true;
+  }
+
+  // J_p again when the last GMRES solve needed many iterations, the state has moved by more
+  // than refresh_distance since J_p, and that solve's iterations, over the four solves a J_p
+  // typically serves, cost more than a new J_p and its LU (SteadySolveOptions::
+  // jacobian_cost; counted, not timed, so that a run does not depend on the machine's load).
+  // 3D level 3: renewed at step 4 (38 iterations against 85) as before; not renewing there
+  // had cost 73 iterations and 11 s. Level 4: not renewed at steps 2 and 5 (35 and 39
+  // iterations against 340), which had cost 600 s.
+  bool renew_jacobian() const {
+    const int last = krylov_.last_iterations();
+    if (fresh_ || last <= o_.krylov_max / 2) return false;
+    if ((y_ - jp_state_).cwiseAbs().maxCoeff() <= o_.refresh_distance) return false;
+    return 4.0 * last > o_.jacobian_cost * n_;
   }
 
   // A progress line for a new preconditioner (3D level 4: J_p about a minute, its LU 95 s).
@@ -323,9 +339,7 @@ class SteadySolver {
   void step() {
     const bool solved = krylov_.solve(y_, gy_, dtau_, o_.forcing * gy_.norm(), d_);
     // A GMRES solve that stopped short of its tolerance but reduced the linear residual still
-    // gives a step, taken only if it lowers ||G|| (inexact Newton): 3D level 4, residual
-    // 5e-6, GMRES stopped at 120 iterations four times, J_p renewed and dtau quartered
-    // in vain, 600 s.
+    // gives a step, taken only if it lowers ||G|| (inexact Newton).
     const bool partial = !solved && krylov_.reduced();
     bool accepted = false;
     if (solved || partial) {
@@ -334,7 +348,17 @@ class SteadySolver {
     }
     if (!accepted) {
       ++r_.rejected_steps;
-      if (!solved && !fresh_)
+      // Beyond dtau = 1 / shift_min the operator's shift 1 / dtau is below the
+      // preconditioner's, and on the modes with |lambda| < shift_min (nearly neutral ones, where
+      // J_p, without the shape dependence of the operator, is worst) the step grows up to
+      // dtau ||G|| and leaves the range where J describes G: back to that dtau first, before a
+      // J_p (3D level 4, residual 1.1e-5, dtau 3.8e5: a step of 1.6e-2 for ||G|| 5.6e-5, GMRES
+      // failed in 120 iterations and the full step raised ||G|| 6-fold; dtau 100: a step of
+      // 6e-4 in 53 iterations, residual 2e-7). Not a cap on dtau: at level 3 the solution has
+      // an eigenvalue +0.008, which pseudo-time steps below 2 / 0.008 follow away from it.
+      if (dtau_ > 1.0 / o_.shift_min)
+        dtau_ = 1.0 / o_.shift_min;
+      else if (!solved && !fresh_)
         jp_.resize(0, 0);
       else
         dtau_ /= 4.0;

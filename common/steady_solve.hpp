@@ -54,6 +54,10 @@ struct SteadySolveOptions {
   /// and needed 47 on a fresh one; at step 6 (2.7e-4 away) the old one needed 44, as the
   /// fresh one had (one Jacobian and LU fewer, 11 s).
   double refresh_distance = 1e-3;
+  /// A J_p and its LU in GMRES iterations, per unknown: the LU grows as n^3, a right-hand
+  /// side and J_p as about n^2, so the ratio as n. 3D level 3 (n = 7686): 11 s against
+  /// 0.13 s an iteration, 85 = 0.011 n; level 4 (n = 30726): 300 s against 1.2 s, 250.
+  double jacobian_cost = 0.011;
   StabilityMethod stability_method = StabilityMethod::Davidson;
   /// Keep the last model Jacobian in the result (SteadySolveResult::model_jacobian; n^2
   /// doubles, 470 MB at 3D level 3: off for the many solves of a branch continuation).
