@@ -334,8 +334,8 @@ class SteadySolver {
     o_.progress(line);
   }
 
-  // One pseudo-time step, or its rejection (a stale preconditioner is renewed first, then
-  // the step shortened).
+  // One pseudo-time step, or its rejection (dtau brought back to 1 / shift_min first, then a
+  // stale preconditioner renewed, then the step shortened).
   void step() {
     const bool solved = krylov_.solve(y_, gy_, dtau_, o_.forcing * gy_.norm(), d_);
     // A GMRES solve that stopped short of its tolerance but reduced the linear residual still

@@ -17,9 +17,12 @@
 // J d by difference quotients of G (Newton-Krylov: SUNDIALS' GMRES); preconditioner the LU
 // of s I - J_p, J_p the model's own approximate Jacobian (the boundary-integral operator
 // frozen at the shape; in 3D also without the wall) plus the drift's, s = max(1/dtau,
-// shift_min). A step that fails (state outside the fluid, residual grown 4-fold) is retried
-// with dtau / 4. In the circular 3D pore the rigid rotation about the axis is left out of
-// G and its phase pinned (Dynamics::neutral_modes; the discrete wall leaves a slow one).
+// shift_min). A step that fails (state outside the fluid, residual grown 4-fold, GMRES
+// short of its tolerance) is retried at dtau = 1 / shift_min if dtau was above it, else with
+// a fresh J_p if J_p was stale and GMRES failed, else with dtau / 4. GMRES is the flexible
+// variant (the single-precision LU is not exactly linear). In the circular 3D pore the rigid
+// rotation about the axis is left out of G and its phase pinned (Dynamics::neutral_modes; the
+// discrete wall leaves a slow one).
 //
 // Newton does not care about stability. Stability: the rightmost eigenvalues of the exact J
 // (Davidson, stability_davidson.hpp; or the dominant eigenvalues of the linearised implicit
