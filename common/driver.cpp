@@ -7,6 +7,7 @@
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
 #include <sunlinsol/sunlinsol_dense.h>
+#include <sunlinsol/sunlinsol_spfgmr.h>
 #include <sunmatrix/sunmatrix_dense.h>
 #include <unistd.h>
 
@@ -41,6 +42,12 @@ struct CallbackData {
   std::vector<double> jac, jac_state;
   bool reuse_next = false;
   long evaluations = 0;  // model Jacobians evaluated (not handed back)
+  // LinearSolver::KrylovFloatLu: the model Jacobian at jac_state in single precision, and the
+  // LU of I - lu_gamma jf that preconditions GMRES.
+  std::vector<float> jf;
+  FloatLu lu;
+  double lu_gamma = 0.0;
+  long factorizations = 0;
 };
 
 // --- SUNDIALS callbacks: the model says false, the integrator hears "recoverable" (1).
@@ -70,6 +77,62 @@ int jacobian_callback(sunrealtype, N_Vector y, N_Vector, SUNMatrix jac, void* da
   d->jac_state.assign(x, x + n);
   return 0;
 }
+
+// The preconditioner set-up of the Krylov route. A fresh Jacobian when CVODE asks for one
+// (jok false), except at the first call after a restart, which hands back the one in use as
+// the dense route does, and at the state of the one it has. The LU of I - gamma J is kept
+// while |gamma / gamma_LU - 1| <= kGammaSlack, and CVODE asks for a set-up only beyond that
+// (its default is 0.3): GMRES absorbs the difference. Chosen by the cost of the 3D reference
+// case's start in level-4 units (a J 200 right-hand sides, an LU 120: level 4's 187 s, 112 s
+// and about 0.93 s), slack 0.3 / 3 / 5: level 2 to t = 1 3510 / 1972 / 1612, level 3 to
+// t = 0.3 2669 / 1958 / 1741 (slack 9 at level 2: 2295, GMRES failing more often).
+constexpr double kGammaSlack = 5.0;
+int precond_setup(sunrealtype, N_Vector y, N_Vector, booleantype jok, booleantype* jcur,
+                  sunrealtype gamma, void* data) {
+  auto* d = static_cast<CallbackData*>(data);
+  const auto n = static_cast<Eigen::Index>(N_VGetLength(y));
+  const double* x = N_VGetArrayPointer(y);
+  // CVODE asks again at every retry of its first step (jok false while no step is taken),
+  // at the state of the J it has: 187 s each at level 4.
+  const bool current =
+      !d->jf.empty() && std::equal(x, x + n, d->jac_state.begin(), d->jac_state.end());
+  const bool reuse = (jok || d->reuse_next || current) && !d->jf.empty();
+  d->reuse_next = false;
+  *jcur = !reuse || current;
+  if (!reuse) {
+    d->jf.resize(static_cast<std::size_t>(n * n));
+    ++d->evaluations;
+    if (!d->model->jacobian_float(x, d->jf.data())) {
+      d->jf.clear(), d->lu = FloatLu();  // nothing half-built is used again
+      return 1;
+    }
+    d->jac_state.assign(x, x + n);
+  } else if (d->lu.rows() == n && std::abs(gamma / d->lu_gamma - 1.0) <= kGammaSlack) {
+    return 0;
+  }
+  d->lu = FloatLu();  // the old factors go before the new matrix is built: 3.8 GB at level 4
+  Eigen::MatrixXf m =
+      static_cast<float>(-gamma) * Eigen::Map<const Eigen::MatrixXf>(d->jf.data(), n, n);
+  m.diagonal().array() += 1.0f;
+  d->lu.compute(std::move(m));
+  d->lu_gamma = gamma;
+  ++d->factorizations;
+  return 0;
+}
+
+int precond_solve(sunrealtype, N_Vector, N_Vector, N_Vector r, N_Vector z, sunrealtype, sunrealtype,
+                  int, void* data) {
+  const auto* d = static_cast<CallbackData*>(data);
+  const auto n = static_cast<Eigen::Index>(N_VGetLength(r));
+  Eigen::Map<Eigen::VectorXd>(N_VGetArrayPointer(z), n) =
+      d->lu.solve(Eigen::Map<const Eigen::VectorXd>(N_VGetArrayPointer(r), n));
+  return 0;
+}
+
+// Krylov dimension of the Krylov route's GMRES (CVODE's default is 5, too few where the
+// preconditioner leaves out the wall and is stale; the 3D starts at levels 1-3 take 3.5-7
+// right-hand sides per step, Newton iterations included).
+constexpr int kKrylovDimension = 30;
 
 // Integrator failures are outcomes (diverged), reported in summary.json, not on stderr.
 void keep_message(int, const char*, const char*, char* msg, void* data) {
@@ -120,32 +183,12 @@ class Integrator {
       : how_(how) {
     cb_.model = &m;
     if (SUNContext_Create(nullptr, &ctx_) != 0) throw std::runtime_error("SUNContext_Create");
-    const int n = m.state_size();
-    y_ = N_VNew_Serial(n, ctx_);
+    y_ = N_VNew_Serial(m.state_size(), ctx_);
     std::copy(y0.begin(), y0.end(), N_VGetArrayPointer(y_));
+    const double h0 = first_step > 0 ? first_step : how.first_step;
     if (how.stepper == Stepper::Bdf) {
-      cvode_ = CVodeCreate(CV_BDF, ctx_);
-      CVodeInit(cvode_, rhs_callback, t0, y_);
-      CVodeSStolerances(cvode_, how.rtol, how.atol);
-      CVodeSetUserData(cvode_, &cb_);
-      CVodeSetMaxNumSteps(cvode_, how.max_steps);
-      CVodeSetErrHandlerFn(cvode_, keep_message, &message_);
-      jac_ = SUNDenseMatrix(n, n, ctx_);
-      ls_ = how.linear_solver == LinearSolver::BlockedLu ? blocked_lu_solver(ctx_)
-                                                         : SUNLinSol_Dense(y_, jac_, ctx_);
-      CVodeSetLinearSolver(cvode_, ls_, jac_);
-      if (how.model_jacobian) CVodeSetJacFn(cvode_, jacobian_callback);
-      if (first_step > 0 || how.first_step > 0)
-        CVodeSetInitStep(cvode_, first_step > 0 ? first_step : how.first_step);
-      if (how.max_step > 0) CVodeSetMaxStep(cvode_, how.max_step);
-      if (how.model_jacobian && !jacobian_state.empty()) {
-        cb_.jac.resize(static_cast<std::size_t>(n) * n);
-        ++cb_.evaluations;
-        if (m.jacobian(jacobian_state.data(), cb_.jac.data()))
-          cb_.jac_state = jacobian_state, cb_.reuse_next = true;
-        else
-          cb_.jac.clear();
-      }
+      create_bdf(t0, h0);
+      if (how.model_jacobian && !jacobian_state.empty()) evaluate_jacobian_at(jacobian_state);
     } else {
       erk_ = ERKStepCreate(rhs_callback, t0, y_, ctx_);
       ERKStepSetUserData(erk_, &cb_);
@@ -155,8 +198,7 @@ class Integrator {
         ERKStepSetFixedStep(erk_, how.dt);
       } else {
         ERKStepSStolerances(erk_, how.rtol, how.atol);
-        if (first_step > 0 || how.first_step > 0)
-          ERKStepSetInitStep(erk_, first_step > 0 ? first_step : how.first_step);
+        if (h0 > 0) ERKStepSetInitStep(erk_, h0);
         if (how.max_step > 0) ERKStepSetMaxStep(erk_, how.max_step);
       }
     }
@@ -199,6 +241,8 @@ class Integrator {
   long jacobian_evaluations() const { return cb_.evaluations; }
   /// Setups of the linear solver since the last (re)start (BDF; 0 otherwise).
   long linear_setups() const {
+    if (how_.linear_solver == LinearSolver::KrylovFloatLu)
+      return cb_.factorizations - factorizations_at_restart_;  // a set-up may keep the LU
     long s = 0;
     if (cvode_) CVodeGetNumLinSolvSetups(cvode_, &s);
     return s;
@@ -209,6 +253,7 @@ class Integrator {
       CVodeReInit(cvode_, t, y_);
       CVodeSetInitStep(cvode_, h);
       cb_.reuse_next = how_.model_jacobian;
+      factorizations_at_restart_ = cb_.factorizations;
     } else {
       ERKStepReInit(erk_, rhs_callback, t, y_);
       if (how_.stepper != Stepper::ExplicitFixed) ERKStepSetInitStep(erk_, h);
@@ -229,8 +274,48 @@ class Integrator {
   const std::vector<double>& jacobian_state() const { return cb_.jac_state; }
 
  private:
+  void create_bdf(double t0, double h0) {
+    cvode_ = CVodeCreate(CV_BDF, ctx_);
+    CVodeInit(cvode_, rhs_callback, t0, y_);
+    CVodeSStolerances(cvode_, how_.rtol, how_.atol);
+    CVodeSetUserData(cvode_, &cb_);
+    CVodeSetMaxNumSteps(cvode_, how_.max_steps);
+    CVodeSetErrHandlerFn(cvode_, keep_message, &message_);
+    if (how_.linear_solver == LinearSolver::KrylovFloatLu) {
+      // Right-preconditioned flexible GMRES: the float LU is linear only to rounding
+      // (see steady_solve.cpp); CVODE evaluates J v by difference quotients of the rhs.
+      ls_ = SUNLinSol_SPFGMR(y_, SUN_PREC_RIGHT, kKrylovDimension, ctx_);
+      CVodeSetLinearSolver(cvode_, ls_, nullptr);
+      CVodeSetPreconditioner(cvode_, precond_setup, precond_solve);
+      CVodeSetDeltaGammaMaxLSetup(cvode_, kGammaSlack);
+    } else {
+      const auto n = N_VGetLength(y_);
+      jac_ = SUNDenseMatrix(n, n, ctx_);
+      ls_ = how_.linear_solver == LinearSolver::BlockedLu ? blocked_lu_solver(ctx_)
+                                                          : SUNLinSol_Dense(y_, jac_, ctx_);
+      CVodeSetLinearSolver(cvode_, ls_, jac_);
+      if (how_.model_jacobian) CVodeSetJacFn(cvode_, jacobian_callback);
+    }
+    if (h0 > 0) CVodeSetInitStep(cvode_, h0);
+    if (how_.max_step > 0) CVodeSetMaxStep(cvode_, how_.max_step);
+  }
+  // A resumed run: the Jacobian the checkpointed run was using, for its first step.
+  void evaluate_jacobian_at(const std::vector<double>& state) {
+    const auto nn = static_cast<std::size_t>(state.size()) * state.size();
+    ++cb_.evaluations;
+    const bool ok =
+        how_.linear_solver == LinearSolver::KrylovFloatLu
+            ? (cb_.jf.resize(nn), cb_.model->jacobian_float(state.data(), cb_.jf.data()))
+            : (cb_.jac.resize(nn), cb_.model->jacobian(state.data(), cb_.jac.data()));
+    if (ok)
+      cb_.jac_state = state, cb_.reuse_next = true;
+    else
+      cb_.jac.clear(), cb_.jf.clear();
+  }
+
   Integration how_;
   CallbackData cb_;
+  long factorizations_at_restart_ = 0;
   SUNContext ctx_ = nullptr;
   N_Vector y_ = nullptr, dky_ = nullptr;
   SUNMatrix jac_ = nullptr;
@@ -436,14 +521,19 @@ class DriverRun {
     if (!control_.progress || now - last_report_ <= std::chrono::seconds(2)) return;
     last_report_ = now;
     const History& h = res_.history;
-    char line[200];
-    std::snprintf(line, sizeof line,
-                  "%s: t = %.2f / %g, area change %+.2e, normal velocity %.1e, L = %.4f, %ld "
-                  "steps, %ld rhs, %d checkpoints, %.0f s",
-                  how_.label.c_str(), t_, how_.t_end, h.area.empty() ? 0.0 : h.area.back() - 1.0,
-                  h.normal_velocity.empty() ? 0.0 : h.normal_velocity.back(),
-                  h.length.empty() ? 0.0 : h.length.back(), total_steps(), total_rhs(),
-                  res_.checkpoints, wall_before_ + seconds_since(start_));
+    char line[240];
+    int k = std::snprintf(line, sizeof line,
+                          "%s: t = %.2f / %g, area change %+.2e, normal velocity %.1e, L = %.4f, "
+                          "%ld steps, %ld rhs, %d checkpoints, %.0f s",
+                          how_.label.c_str(), t_, how_.t_end,
+                          h.area.empty() ? 0.0 : h.area.back() - 1.0,
+                          h.normal_velocity.empty() ? 0.0 : h.normal_velocity.back(),
+                          h.length.empty() ? 0.0 : h.length.back(), total_steps(), total_rhs(),
+                          res_.checkpoints, wall_before_ + seconds_since(start_));
+    // Where a Jacobian and an LU cost minutes (3D level 4), say how many there were.
+    if (how_.stepper == Stepper::Bdf && how_.model_jacobian && k > 0)
+      std::snprintf(line + k, sizeof line - k, " (%ld Jacobians, %ld LUs)",
+                    integ_.jacobian_evaluations(), setups_before_ + integ_.linear_setups());
     control_.progress(line);
   }
 

@@ -81,7 +81,11 @@ class Dynamics {
 };
 
 enum class Stepper { Bdf, ExplicitAdaptive, ExplicitFixed };
-enum class LinearSolver { SundialsDense, BlockedLu };
+/// How the BDF's Newton iteration solves with I - gamma J: SUNDIALS' dense LU, the blocked LU
+/// (FloatLu), or GMRES preconditioned by the single-precision LU of I - gamma J, the Jacobian
+/// itself kept in single precision (3D level 4, where the dense route's double matrices need
+/// 49 GB: this one 2 n^2 floats, 7.6 GB).
+enum class LinearSolver { SundialsDense, BlockedLu, KrylovFloatLu };
 
 /// How to integrate: set by the model's run function from the scene.
 struct Integration {
@@ -129,6 +133,9 @@ struct RunControl {
   /// first_guess and checks stability by the eigenvalues, and runs no verification and no
   /// time stepping to fall back on.
   bool time_stepping = true;
+  /// 3D: time stepping by the Krylov route (LinearSolver::KrylovFloatLu) even where the dense
+  /// matrices fit (bench and tests compare the two; a run uses it only where they do not).
+  bool krylov_time_stepping = false;
 };
 
 /// The memory a run may plan for: 0.8 of the machine's physical memory, in bytes.

@@ -80,6 +80,9 @@ nlohmann::json summary(const RunResult& r) {
   j["time"] = number(r.time);
   j["steps"] = r.steps;
   j["rhs_evaluations"] = r.rhs_evaluations;
+  // Which route, not its counts of Jacobians and LUs (the progress line has them): a resumed
+  // run evaluates its Jacobian once more and must still write the uninterrupted run's summary.
+  if (!r.linear_solver.empty()) j["time_stepping"] = {{"linear_solver", r.linear_solver}};
   j["wall_seconds"] = r.wall_seconds;
   j["threads"] = r.threads;
   j["time_step"] = s.dt > 0 ? nlohmann::json(s.dt) : nlohmann::json("adaptive");

@@ -122,6 +122,9 @@ struct RunResult {
   double time = 0;
   long steps = 0;
   long rhs_evaluations = 0;
+  /// BDF: how the Newton iteration solved with I - gamma J ("dense LU", or "GMRES" where the
+  /// dense matrices do not fit: 3D level 4).
+  std::string linear_solver;
   double wall_seconds = 0;
   int threads = 1;
   double velocity = 0, pressure_drop = 0, area = 1, volume = 1;

@@ -59,9 +59,9 @@ double peak_flops(int cores) {
 void bench_threed_pore(bool quick) {
   std::printf("\n3D pore, reference case a/R = 1.1, Ca = 0.05, 2 threads (times in ms; LU by %s)\n",
               common::DenseLu::backend());
-  std::printf("  %5s %6s %6s %7s %9s %9s %9s %9s %9s %9s %9s %9s %9s %9s\n", "level", "nodes",
+  std::printf("  %5s %6s %6s %7s %9s %9s %9s %9s %9s %9s %9s %9s %9s %9s %10s\n", "level", "nodes",
               "wall", "sectors", "setup", "membrane", "assembly", "wall_sol", "capsule", "rhs",
-              "jacobian", "lu", "lu_float", "step");
+              "jacobian", "lu", "lu_float", "step", "step_gmres");
   omp_set_num_threads(2);
   for (int level = 2; level <= (quick ? 2 : 3); ++level) {
     common::Scene s;
@@ -92,17 +92,23 @@ void bench_threed_pore(bool quick) {
     s.quiet = true;
     const common::RunResult r = threed::run(s);
     const double step_ms = 1e3 * (r.wall_seconds - setup_s) / static_cast<double>(r.steps);
-    std::printf("  %5d %6d %6d %7d %9.0f %9.2f %9.2f %9.2f %9.2f %9.2f %9.0f %9.0f %9.0f %9.1f\n",
-                level, m.mesh().nodes(), m.wall().nodes(), m.wall_sectors(), 1e3 * setup_s,
-                1e3 * split.membrane / reps, 1e3 * split.assembly / reps,
-                1e3 * split.wall_solve / reps, 1e3 * split.capsule_velocity / reps, rhs_ms, jac_ms,
-                lu_ms, lu_float_ms, step_ms);
+    threed::RunControl krylov;  // the route of level 4, where the dense matrices do not fit
+    krylov.krylov_time_stepping = true;
+    const common::RunResult rk = threed::run(s, krylov);
+    const double krylov_ms = 1e3 * (rk.wall_seconds - setup_s) / static_cast<double>(rk.steps);
+    std::printf(
+        "  %5d %6d %6d %7d %9.0f %9.2f %9.2f %9.2f %9.2f %9.2f %9.0f %9.0f %9.0f %9.1f %10.1f\n",
+        level, m.mesh().nodes(), m.wall().nodes(), m.wall_sectors(), 1e3 * setup_s,
+        1e3 * split.membrane / reps, 1e3 * split.assembly / reps, 1e3 * split.wall_solve / reps,
+        1e3 * split.capsule_velocity / reps, rhs_ms, jac_ms, lu_ms, lu_float_ms, step_ms,
+        krylov_ms);
   }
   std::printf(
       "  step: mean adaptive BDF step over the first 0.2 (level 2) or 0.005 (level 3) "
       "ell / V, Jacobians and LUs included, set-up excluded; lu: double, lu_float: single "
       "precision (the BDF steps' and the steady solve's); setup: meshes and the wall's "
-      "self-block, factored by its sectors (threed/wall_solver.hpp)\n");
+      "self-block, factored by its sectors (threed/wall_solver.hpp); step_gmres: the same steps "
+      "by GMRES preconditioned by the float LU (the route of level 4)\n");
 }
 
 void bench_stokeslet(bool quick) {

@@ -48,6 +48,8 @@ class RunCommand final : public Subcommand {
     app->add_option("--restart-steps", restart_steps_)->group("");
     app->add_option("--kill-after-checkpoints", kill_after_)->group("");
     app->add_option("--kill-after-renames", kill_after_renames_)->group("");
+    // Benchmarking aid: 3D time stepping by GMRES (level 4's route) where the dense LU fits.
+    app->add_flag("--gmres-time-stepping", gmres_)->group("");
   }
 
   int execute() override {
@@ -175,6 +177,7 @@ class RunCommand final : public Subcommand {
       };
     control.folder = out;
     control.restart_steps = restart_steps_;
+    control.krylov_time_stepping = gmres_;
     control.kill_after_checkpoints = kill_after_;
     // From level 4 on the circular pore too starts from the level below: from the
     // axisymmetric shape the solve takes 6 pseudo-time steps, each new shift an LU of 95 s.
@@ -225,6 +228,7 @@ class RunCommand final : public Subcommand {
   std::string case_file_, resume_;
   bool overwrite_ = false;
   int restart_steps_ = 0, kill_after_ = 0, kill_after_renames_ = -1;
+  bool gmres_ = false;
 };
 
 }  // namespace

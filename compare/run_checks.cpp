@@ -51,11 +51,12 @@ std::optional<common::ValidationError> resource_problem(const common::Scene& s) 
                              : axisym::memory_estimate(axisym::model_options(s));
   const double have = common::usable_memory_bytes();
   if (need <= have) return std::nullopt;
-  // `--steady` in 3D runs without time stepping where that alone does not fit (level 4).
-  const double steady_need = threed && s.scene == common::SceneKind::Pore
-                                 ? threed::steady_memory_estimate(threed::model_options(s))
-                                 : INFINITY;
-  if (s.steady_solve && steady_need <= have) return std::nullopt;
+  // 3D where the dense matrices do not fit (level 4): time stepping by GMRES on single-precision
+  // matrices, and `--steady` (pore scenes) without time stepping, in the same memory.
+  const double single_need =
+      threed ? threed::steady_memory_estimate(threed::model_options(s)) : INFINITY;
+  if (single_need <= have && (!s.steady_solve || s.scene == common::SceneKind::Pore))
+    return std::nullopt;
   // Name the parameter that makes the matrices large: the capsule mesh, or a wall refined
   // after a small capsule (axisym) or by --wall-mesh (3D).
   const double capsule_only = threed ? 8.0 * 6.0 * std::pow(state_size(s), 2.0)
@@ -67,13 +68,10 @@ std::optional<common::ValidationError> resource_problem(const common::Scene& s) 
     std::snprintf(v, sizeof v, "%g", threed ? s.wall_mesh : s.size_ratio);
     parameter = threed ? "--wall-mesh" : "--size-ratio", value = v;
   }
-  return common::ValidationError{
-      parameter, value,
-      "a case whose dense matrices fit in memory (this one needs about " + gigabytes(need) +
-          (std::isfinite(steady_need) && steady_need <= have && !s.steady_solve
-               ? ", or " + gigabytes(steady_need) + " with --steady"
-               : "") +
-          ", the machine has " + gigabytes(have / 0.8) + ")"};
+  return common::ValidationError{parameter, value,
+                                 "a case whose matrices fit in memory (this one needs about " +
+                                     gigabytes(std::min(need, single_need)) + ", the machine has " +
+                                     gigabytes(have / 0.8) + ")"};
 }
 
 std::string checkpoint_problem(const common::Scene& s, const common::Checkpoint& cp) {

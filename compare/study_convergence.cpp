@@ -4,8 +4,9 @@
 // L, L_a, v, dP, tau1_max and their relative differences to axisym, the whole-profile,
 // taut-part and rear-pole gaps; per pair of consecutive levels the observed order
 // p = log2(e_l / e_(l+1)) (each level halves the element size). The 3D level 2 also with
-// the level-3 wall (0.14 ell), to tell the capsule mesh from the wall mesh. A level whose
-// dense matrices do not fit in memory is listed as refused with the memory it needs.
+// the level-3 wall (0.14 ell), to tell the capsule mesh from the wall mesh. Level 4 steps
+// in time by GMRES on single-precision matrices (its dense ones need 49 GB); a level that
+// fits in memory neither way is listed as refused with the memory it needs.
 //
 // Writes convergence.csv, convergence.json, convergence.gp and convergence.{png,pdf}; every
 // run is kept in its folder (case/model_level[_wall]), so an interrupted study resumes.

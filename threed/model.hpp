@@ -56,8 +56,9 @@ struct RhsSplit {
 /// Checked before a run starts, so that a case that cannot fit is refused, not started.
 double memory_estimate(const ModelOptions& o);
 
-/// Bytes of a steady solve without time stepping (RunControl::time_stepping false): the wall's
-/// factors, J_p and its LU in single precision, the row blocks J_p is built from.
+/// Bytes of the single-precision route, a steady solve without time stepping
+/// (RunControl::time_stepping false) or time stepping by LinearSolver::KrylovFloatLu: the
+/// wall's factors, the Jacobian and an LU in single precision, the row blocks it is built from.
 double steady_memory_estimate(const ModelOptions& o);
 
 class Model {

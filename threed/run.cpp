@@ -42,8 +42,8 @@ int default_restart_steps(int mesh_level) {
   // About a minute of wall time per segment: a BDF step costs about 0.05 s at level 1,
   // 0.2-0.4 s at level 2 and 1-2 s at level 3 (2 or 1 threads). A restart keeps the
   // Jacobian (11 s at level 3) but costs a new LU (4.4 s) and a BDF order ramp: the price
-  // of exact resumption.
-  static const int steps[] = {0, 200, 60, 40, 2, 1};
+  // of exact resumption. Level 4 steps by GMRES (KrylovFloatLu): 28 s a step over t = 0-1.
+  static const int steps[] = {0, 200, 60, 40, 10, 1};
   return steps[std::clamp(mesh_level, 1, 5)];
 }
 
@@ -298,7 +298,8 @@ common::RunResult run(const common::Scene& s, const RunControl& control,
   if (c.criteria.max_length > 1e8) c.criteria.max_length = 12.0;
   if (c.snapshot_interval <= 0.0) c.snapshot_interval = 1.0;
   if (s.quiet) c.progress = nullptr;
-  c.time_stepping = memory_estimate(model_options(s)) <= common::usable_memory_bytes();
+  const bool dense_fits = memory_estimate(model_options(s)) <= common::usable_memory_bytes();
+  c.time_stepping = dense_fits;
 
   common::RunResult res;
   res.scene = s;
@@ -308,8 +309,20 @@ common::RunResult run(const common::Scene& s, const RunControl& control,
   res.capsule_elements = model.mesh().elements();
   res.wall_nodes = model.wall().nodes();
   if (s.scene == common::SceneKind::Pore) res.wall_element_size = model_options(s).wall.fine;
-  const common::Integration how =
+  common::Integration how =
       common::integration(integration_defaults(s.mesh), s.t_end, s.dt, control);
+  // Where the dense matrices do not fit (level 4), time stepping by GMRES on the single-
+  // precision ones (run_checks refuses what fits neither way); `--steady` there solves without
+  // time stepping (a verification run by GMRES would add a J_p and an LU, 300 s, and its steps
+  // to the 13 min of the solve).
+  if ((!dense_fits || control.krylov_time_stepping) && !s.steady_solve) {
+    how.linear_solver = common::LinearSolver::KrylovFloatLu;
+    c.time_stepping = true;
+  }
+  if (c.time_stepping && how.stepper == common::Stepper::Bdf)
+    res.linear_solver = how.linear_solver == common::LinearSolver::KrylovFloatLu
+                            ? "GMRES, preconditioned by the single-precision LU of I - gamma J"
+                            : "dense LU of I - gamma J (single precision)";
   common::DriverResult d = common::drive_scene(dyn, how, c, s, from, res.steady_solve);
   std::vector<common::Snapshot> snapshots = std::move(d.snapshots);
   common::fill_from_driver(res, std::move(d));
