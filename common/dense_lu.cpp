@@ -154,4 +154,12 @@ Eigen::VectorXd FloatLu::solve(const Eigen::Ref<const Eigen::VectorXd>& b) const
 
 #endif
 
+void FloatLu::compute_shifted(const Eigen::Ref<const Eigen::MatrixXf>& j, double scale,
+                              double shift) {
+  *this = FloatLu();
+  Eigen::MatrixXf a = static_cast<float>(-scale) * j;
+  a.diagonal().array() += static_cast<float>(shift);
+  compute(std::move(a));
+}
+
 }  // namespace capsule::common

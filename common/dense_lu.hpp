@@ -46,6 +46,9 @@ class FloatLu {
   FloatLu() = default;
   /// Factors a (square), in place.
   void compute(Eigen::MatrixXf a);
+  /// Factors shift I - scale j (the iteration matrices s I - J_p and I - gamma J), the old
+  /// factors freed first: one n x n matrix fewer at the peak (3.8 GB at 3D level 4).
+  void compute_shifted(const Eigen::Ref<const Eigen::MatrixXf>& j, double scale, double shift);
   /// A^-1 b, rounded through single precision.
   Eigen::VectorXd solve(const Eigen::Ref<const Eigen::VectorXd>& b) const;
   Eigen::Index rows() const { return n_; }

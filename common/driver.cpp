@@ -110,11 +110,7 @@ int precond_setup(sunrealtype, N_Vector y, N_Vector, booleantype jok, booleantyp
   } else if (d->lu.rows() == n && std::abs(gamma / d->lu_gamma - 1.0) <= kGammaSlack) {
     return 0;
   }
-  d->lu = FloatLu();  // the old factors go before the new matrix is built: 3.8 GB at level 4
-  Eigen::MatrixXf m =
-      static_cast<float>(-gamma) * Eigen::Map<const Eigen::MatrixXf>(d->jf.data(), n, n);
-  m.diagonal().array() += 1.0f;
-  d->lu.compute(std::move(m));
+  d->lu.compute_shifted(Eigen::Map<const Eigen::MatrixXf>(d->jf.data(), n, n), gamma, 1.0);
   d->lu_gamma = gamma;
   ++d->factorizations;
   return 0;

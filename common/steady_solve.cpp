@@ -59,9 +59,7 @@ class KrylovStep {
 
   // In single precision (FloatLu): a preconditioner, half the time and memory of double.
   void factor(const Eigen::MatrixXf& jp, double shift) {
-    Eigen::MatrixXf p = -jp;
-    p.diagonal().array() += static_cast<float>(shift);
-    lu_.compute(std::move(p));
+    lu_.compute_shifted(jp, 1.0, shift);
     shift_ = shift;
   }
   double shift() const { return shift_; }

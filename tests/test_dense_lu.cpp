@@ -74,3 +74,18 @@ TEST(FloatLu, SolvesToSinglePrecisionTimesTheConditionNumber) {
   p.compute(a);
   EXPECT_LT((p.solve(Eigen::Vector3d(-1, -1, 6)) - Eigen::Vector3d(1, -2, 3)).norm(), 1e-5);
 }
+
+TEST(FloatLu, ShiftedFactorsShiftTimesIdentityLessScaledMatrix) {
+  // compute_shifted(j, a, s) factors s I - a j (the BDF's I - gamma J, the steady solve's
+  // s I - J_p); refactoring replaces the old factors.
+  using capsule::common::FloatLu;
+  const Eigen::MatrixXd j = conditioned(50, 10.0);
+  const Eigen::VectorXd x = Eigen::VectorXd::LinSpaced(50, -1.0, 2.0);
+  FloatLu lu;
+  lu.compute(j.cast<float>());  // factors of another matrix, to be replaced
+  for (const auto [scale, shift] : {std::pair{0.3, 1.0}, std::pair{1.0, 4.0}}) {
+    lu.compute_shifted(j.cast<float>(), scale, shift);
+    const Eigen::MatrixXd m = shift * Eigen::MatrixXd::Identity(50, 50) - scale * j;
+    EXPECT_LT((lu.solve(m * x) - x).norm() / x.norm(), 1e-4) << scale << " " << shift;
+  }
+}
