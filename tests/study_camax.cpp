@@ -11,9 +11,7 @@
 using namespace capsule::testing;
 
 TEST(CamaxStudy, ThreeDOverAxisymAtReferenceRatio) {
-  const std::filesystem::path out = std::filesystem::temp_directory_path() / "capsule-study-camax";
-  const char* reuse = std::getenv("CAPSULE_STUDY_REUSE");
-  if (!reuse || std::string(reuse) != "1") std::filesystem::remove_all(out);
+  const std::filesystem::path out = study_folder("capsule-study-camax", true);
   ASSERT_EQ(capsule_status("compare --camax --size-ratios 1.1 --levels 2 --tol 0.05 --out " +
                            out.string()),
             0);

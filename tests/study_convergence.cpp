@@ -12,9 +12,7 @@
 using namespace capsule::testing;
 
 TEST(ConvergenceStudy, ThreeDTendsToAxisymWithoutCompression) {
-  const std::filesystem::path out =
-      std::filesystem::temp_directory_path() / "capsule-study-convergence";
-  std::filesystem::remove_all(out);
+  const std::filesystem::path out = study_folder("capsule-study-convergence", false);
   ASSERT_EQ(capsule_status("study convergence --quick --out " + out.string()), 0);
   const auto j = nlohmann::json::parse(slurp(out / "convergence.json"));
   const auto& c = j.at("cases").at(0);

@@ -25,13 +25,19 @@ inline Table read_table(const std::filesystem::path& csv) {
   return t;
 }
 
-/// Runs the study into a fresh folder of the temp directory and returns its table. With
-/// CAPSULE_STUDY_REUSE=1 the runs already in that folder are kept (the film and folds
-/// studies resume from them; a level-3 fold run costs 25 min).
-inline Table run_study(const std::string& name, const std::string& args, const std::string& dir) {
+/// The folder `dir` of the temp directory, emptied first; with reusable and
+/// CAPSULE_STUDY_REUSE=1 the runs already in it are kept (the film and folds studies resume
+/// from them; a level-3 fold run costs 25 min).
+inline std::filesystem::path study_folder(const std::string& dir, bool reusable) {
   const std::filesystem::path out = std::filesystem::temp_directory_path() / dir;
   const char* reuse = std::getenv("CAPSULE_STUDY_REUSE");
-  if (!reuse || std::string(reuse) != "1") std::filesystem::remove_all(out);
+  if (!reusable || !reuse || std::string(reuse) != "1") std::filesystem::remove_all(out);
+  return out;
+}
+
+/// Runs the study into study_folder(dir, true) and returns its table.
+inline Table run_study(const std::string& name, const std::string& args, const std::string& dir) {
+  const std::filesystem::path out = study_folder(dir, true);
   EXPECT_EQ(capsule_status("study " + name + " " + args + " --out " + out.string()), 0);
   return read_table(out / (name + ".csv"));
 }

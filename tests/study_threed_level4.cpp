@@ -17,12 +17,6 @@ using namespace capsule::testing;
 
 namespace {
 
-std::filesystem::path fresh(const std::string& name) {
-  const std::filesystem::path out = std::filesystem::temp_directory_path() / name;
-  std::filesystem::remove_all(out);
-  return out;
-}
-
 double relative(const nlohmann::json& a, const nlohmann::json& b, const char* key) {
   const double x = a.at(key).get<double>(), y = b.at(key).get<double>();
   return (x - y) / y;
@@ -31,8 +25,8 @@ double relative(const nlohmann::json& a, const nlohmann::json& b, const char* ke
 }  // namespace
 
 TEST(ThreeDLevel4, SteadyTensionFieldReferenceCaseConvergesOnTheAxisymmetricShape) {
-  const std::filesystem::path ax = fresh("capsule-study-level4-axisym");
-  const std::filesystem::path td = fresh("capsule-study-level4-3d");
+  const std::filesystem::path ax = study_folder("capsule-study-level4-axisym", false);
+  const std::filesystem::path td = study_folder("capsule-study-level4-3d", false);
   ASSERT_EQ(
       capsule_status("run --model axisym --mesh 4 --membrane tension-field --out " + ax.string()),
       0);

@@ -6,6 +6,7 @@
 
 #include <cmath>
 
+#include "scene_support.hpp"
 #include "threed/run.hpp"
 
 using namespace capsule;
@@ -13,12 +14,8 @@ using namespace capsule;
 namespace {
 
 common::RunResult reference_case(int level, double t_end, bool krylov) {
-  common::Scene s;
-  s.model = common::ModelKind::ThreeD;
-  s.mesh = level;
+  common::Scene s = capsule::testing::threed_pore(1.1, 0.05, level);
   s.t_end = t_end;
-  s.threads = 2;
-  s.quiet = true;
   common::RunControl c;
   c.krylov_time_stepping = krylov;
   return threed::run(s, c);

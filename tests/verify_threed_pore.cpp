@@ -16,6 +16,7 @@
 
 #include "axisym/model.hpp"
 #include "axisym/run.hpp"
+#include "scene_support.hpp"
 #include "support.hpp"
 #include "threed/model.hpp"
 #include "threed/run.hpp"
@@ -23,20 +24,9 @@
 using namespace capsule;
 using capsule::testing::CsvTable;
 using capsule::testing::read_reference_table;
+using capsule::testing::threed_pore;
 
 namespace {
-
-// A quiet 3D pore run of a/ell = a at capillary number ca on two threads.
-common::Scene threed_pore(double a, double ca, int mesh) {
-  common::Scene s;
-  s.model = common::ModelKind::ThreeD;
-  s.size_ratio = a;
-  s.ca = ca;
-  s.mesh = mesh;
-  s.threads = 2;
-  s.quiet = true;
-  return s;
-}
 
 struct Instant {
   double centroid, pressure_drop;
