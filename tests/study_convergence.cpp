@@ -1,9 +1,12 @@
 // `capsule study convergence --quick`: the 3D model at levels 1 and 2 against the
 // axisymmetric one at level 3, a/R = 0.8, Ca = 0.02 (no compression zone, so the models
 // must coincide as the mesh is refined). The differences in L, v, dP and tau1_max fall
-// with the level (observed orders > 0.5; measured: 2.2, 2.8, 1.9, 2.0) and at level 2 are
-// within 0.5 % (L, v), 1 % (dP), 4 % (tau1_max: the 3D value is a nodal maximum). About
-// 75 s on 2 cores. ctest label `study`.
+// with the level (observed orders > 0.5; measured: 1.8, 2.8, 1.9, 1.4) and at level 2 are
+// within 0.5 % (L, v), 1 % (dP), 6 % (tau1_max). tau1_max is the front pole's in both
+// models; the 3D profile reaches the pole since e612403 (its tension there interpolated
+// across the axis from the cut's nodal tensions), and the pole's gap is the largest: levels
+// 1 and 2 +13.0 % and +4.8 % (before e612403 the 3D maximum was read 0.09 pi off the pole:
+// +12.4 % and +3.2 %, order 2.0). About 75 s on 2 cores. ctest label `study`.
 
 #include <nlohmann/json.hpp>
 
@@ -26,5 +29,5 @@ TEST(ConvergenceStudy, ThreeDTendsToAxisymWithoutCompression) {
   EXPECT_LT(std::abs(l2.at("length").get<double>()), 5e-3);
   EXPECT_LT(std::abs(l2.at("velocity").get<double>()), 5e-3);
   EXPECT_LT(std::abs(l2.at("pressure_drop").get<double>()), 1e-2);
-  EXPECT_LT(std::abs(l2.at("tau1_max").get<double>()), 4e-2);
+  EXPECT_LT(std::abs(l2.at("tau1_max").get<double>()), 6e-2);
 }
