@@ -41,6 +41,14 @@ struct CallbackData {
   Dynamics* model;
   std::vector<double> jac, jac_state;
   bool reuse_next = false;
+  // After a restart, CVODE asks for a fresh Jacobian at every retry of its first step (it
+  // takes none as current while no step is taken); on the Krylov route the one in use is
+  // handed back for up to this many retries (a first step of order 1 at the step size of the
+  // higher-order steps before the restart often fails its error test, not its Newton
+  // iteration), and the renewal by counts decides its age. Not on the dense route: at level
+  // 2 (a restart every 10 steps, to t = 2) it took 176 steps and 297 rhs against 151 and 231.
+  int retries_left = 0;
+  void* cvode = nullptr;
   long evaluations = 0;  // model Jacobians evaluated (not handed back)
   // LinearSolver::KrylovFloatLu: the model Jacobian at jac_state in single precision, and the
   // LU of I - lu_gamma jf that preconditions GMRES.
@@ -48,7 +56,43 @@ struct CallbackData {
   FloatLu lu;
   double lu_gamma = 0.0;
   long factorizations = 0;
+  // The renewal by counts (precond_stale): CVODE's Newton and GMRES iteration counts, summed
+  // over restarts (a ReInit zeroes them), at the last J; the GMRES iterations per Newton
+  // iteration just after it (negative while measured); a renewal's cost in GMRES iterations
+  // (0: no renewal by counts).
+  long newton_before = 0, gmres_before = 0;
+  long newton_mark = 0, gmres_mark = 0;
+  double fresh_rate = -1.0;
+  double renewal_cost = 0.0;
 };
+
+// CVODE's Newton and GMRES iteration counts since the run (not the restart) began.
+void iteration_counts(const CallbackData& d, long& newton, long& gmres) {
+  CVodeGetNumNonlinSolvIters(d.cvode, &newton);
+  CVodeGetNumLinIters(d.cvode, &gmres);
+  newton += d.newton_before, gmres += d.gmres_before;
+}
+
+// Whether the preconditioner has gone stale by the iterations it costs: once the GMRES
+// iterations beyond its rate just after its J was taken have cost as much as a renewal (so
+// the renewals never cost more than twice what the best times would: the ski-rental rule).
+// Counted, not timed: a run does not depend on the machine's load.
+bool precond_stale(CallbackData& d) {
+  if (d.renewal_cost <= 0.0) return false;
+  long newton = 0, gmres = 0;
+  iteration_counts(d, newton, gmres);
+  if (d.fresh_rate < 0.0) {  // the fresh rate over a few Newton iterations first
+    if (newton - d.newton_mark < 4) return false;
+    d.fresh_rate = double(gmres - d.gmres_mark) / double(newton - d.newton_mark);
+    d.newton_mark = newton, d.gmres_mark = gmres;
+    return false;
+  }
+  const double excess = double(gmres - d.gmres_mark) - d.fresh_rate * (newton - d.newton_mark);
+  return excess > d.renewal_cost;
+}
+
+// Retries of the first step after a restart that still use the Jacobian handed back.
+constexpr int kHandBackRetries = 3;
 
 // --- SUNDIALS callbacks: the model says false, the integrator hears "recoverable" (1).
 
@@ -59,12 +103,31 @@ int rhs_callback(sunrealtype, N_Vector y, N_Vector ydot, void* data) {
              : 1;
 }
 
+// Whether the Jacobian in use is handed back instead of a fresh one: at the first call after
+// a restart, and at the retries of the first step after it (see CallbackData::retries_left).
+// Measured at 3D level 2 (GMRES route, a restart every 10 steps, to t = 0.5): a fresh J after
+// every restart but one; at level 4 each cost a J and an LU (600-1400 s on a loaded machine,
+// against 15-45 s for a sample interval between restarts).
+bool hand_back(CallbackData& d) {
+  if (d.reuse_next) {
+    d.reuse_next = false;
+    return true;
+  }
+  long steps = 1;
+  if (d.cvode) CVodeGetNumSteps(d.cvode, &steps);
+  if (steps == 0 && d.retries_left > 0) {
+    --d.retries_left;
+    return true;
+  }
+  d.retries_left = 0;
+  return false;
+}
+
 int jacobian_callback(sunrealtype, N_Vector y, N_Vector, SUNMatrix jac, void* data, N_Vector,
                       N_Vector, N_Vector) {
   auto* d = static_cast<CallbackData*>(data);
   double* out = SUNDenseMatrix_Data(jac);
-  const bool reuse = d->reuse_next && !d->jac.empty();
-  d->reuse_next = false;
+  const bool reuse = hand_back(*d) && !d->jac.empty();
   if (reuse) {
     std::copy(d->jac.begin(), d->jac.end(), out);
     return 0;
@@ -79,13 +142,13 @@ int jacobian_callback(sunrealtype, N_Vector y, N_Vector, SUNMatrix jac, void* da
 }
 
 // The preconditioner set-up of the Krylov route. A fresh Jacobian when CVODE asks for one
-// (jok false), except at the first call after a restart, which hands back the one in use as
-// the dense route does, and at the state of the one it has. The LU of I - gamma J is kept
-// while |gamma / gamma_LU - 1| <= kGammaSlack, and CVODE asks for a set-up only beyond that
-// (its default is 0.3): GMRES absorbs the difference. Chosen by the cost of the 3D reference
-// case's start in level-4 units (a J 200 right-hand sides, an LU 120: level 4's 187 s, 112 s
-// and about 0.93 s), slack 0.3 / 3 / 5: level 2 to t = 1 3510 / 1972 / 1612, level 3 to
-// t = 0.3 2669 / 1958 / 1741 (slack 9 at level 2: 2295, GMRES failing more often).
+// (jok false), except after a restart (hand_back, as on the dense route) and at the state of
+// the one it has, or when the one in use has gone stale by its GMRES counts (precond_stale). The LU
+// of I - gamma J is kept while |gamma / gamma_LU - 1| <= kGammaSlack, and CVODE asks for a set-up
+// only beyond that (its default is 0.3): GMRES absorbs the difference. Chosen by the cost of the 3D
+// reference case's start in level-4 units (a J 200 right-hand sides, an LU 120: level 4's 187 s,
+// 112 s and about 0.93 s), slack 0.3 / 3 / 5: level 2 to t = 1 3510 / 1972 / 1612, level 3 to t =
+// 0.3 2669 / 1958 / 1741 (slack 9 at level 2: 2295, GMRES failing more often).
 constexpr double kGammaSlack = 5.0;
 int precond_setup(sunrealtype, N_Vector y, N_Vector, booleantype jok, booleantype* jcur,
                   sunrealtype gamma, void* data) {
@@ -96,8 +159,9 @@ int precond_setup(sunrealtype, N_Vector y, N_Vector, booleantype jok, booleantyp
   // at the state of the J it has: 187 s each at level 4.
   const bool current =
       !d->jf.empty() && std::equal(x, x + n, d->jac_state.begin(), d->jac_state.end());
-  const bool reuse = (jok || d->reuse_next || current) && !d->jf.empty();
-  d->reuse_next = false;
+  const bool handed_back = hand_back(*d);
+  const bool reuse =
+      (jok || handed_back || current) && !d->jf.empty() && (current || !precond_stale(*d));
   *jcur = !reuse || current;
   if (!reuse) {
     d->jf.resize(static_cast<std::size_t>(n * n));
@@ -107,6 +171,7 @@ int precond_setup(sunrealtype, N_Vector y, N_Vector, booleantype jok, booleantyp
       return 1;
     }
     d->jac_state.assign(x, x + n);
+    iteration_counts(*d, d->newton_mark, d->gmres_mark), d->fresh_rate = -1.0;
   } else if (d->lu.rows() == n && std::abs(gamma / d->lu_gamma - 1.0) <= kGammaSlack) {
     return 0;
   }
@@ -243,12 +308,17 @@ class Integrator {
     if (cvode_) CVodeGetNumLinSolvSetups(cvode_, &s);
     return s;
   }
+  bool krylov() const { return how_.linear_solver == LinearSolver::KrylovFloatLu; }
   /// Restarts at (t, current state) with first step h, as a resumed run starts.
   void restart(double t, double h) {
     if (cvode_) {
+      long newton = 0, gmres = 0;
+      iteration_counts(cb_, newton, gmres);
+      cb_.newton_before = newton, cb_.gmres_before = gmres;
       CVodeReInit(cvode_, t, y_);
       CVodeSetInitStep(cvode_, h);
       cb_.reuse_next = how_.model_jacobian;
+      cb_.retries_left = krylov() ? kHandBackRetries : 0;
       factorizations_at_restart_ = cb_.factorizations;
     } else {
       ERKStepReInit(erk_, rhs_callback, t, y_);
@@ -272,6 +342,7 @@ class Integrator {
  private:
   void create_bdf(double t0, double h0) {
     cvode_ = CVodeCreate(CV_BDF, ctx_);
+    cb_.cvode = cvode_;
     CVodeInit(cvode_, rhs_callback, t0, y_);
     CVodeSStolerances(cvode_, how_.rtol, how_.atol);
     CVodeSetUserData(cvode_, &cb_);
@@ -284,6 +355,7 @@ class Integrator {
       CVodeSetLinearSolver(cvode_, ls_, nullptr);
       CVodeSetPreconditioner(cvode_, precond_setup, precond_solve);
       CVodeSetDeltaGammaMaxLSetup(cvode_, kGammaSlack);
+      cb_.renewal_cost = how_.preconditioner_cost * static_cast<double>(N_VGetLength(y_));
     } else {
       const auto n = N_VGetLength(y_);
       jac_ = SUNDenseMatrix(n, n, ctx_);
@@ -304,7 +376,8 @@ class Integrator {
             ? (cb_.jf.resize(nn), cb_.model->jacobian_float(state.data(), cb_.jf.data()))
             : (cb_.jac.resize(nn), cb_.model->jacobian(state.data(), cb_.jac.data()));
     if (ok)
-      cb_.jac_state = state, cb_.reuse_next = true;
+      cb_.jac_state = state, cb_.reuse_next = true,
+      cb_.retries_left = krylov() ? kHandBackRetries : 0;
     else
       cb_.jac.clear(), cb_.jf.clear();
   }

@@ -100,6 +100,11 @@ struct Integration {
   int restart_steps = 0;  // internal steps between restarts; 0 = never
   /// Adaptive steps: the first and the largest step, ell / V (0: the integrator's choice).
   double first_step = 0.0, max_step = 0.0;
+  /// LinearSolver::KrylovFloatLu: what a fresh preconditioner (model Jacobian and its LU)
+  /// costs, in GMRES iterations per unknown (0: renewed only when CVODE asks). The steady
+  /// solve's calibration (SteadySolveOptions::jacobian_cost): each GMRES iteration is a
+  /// right-hand side and a preconditioner solve in both.
+  double preconditioner_cost = 0.0;
 };
 
 /// What the caller of a model's run decides; the same for both models.

@@ -7,6 +7,7 @@
 
 #include <Eigen/Dense>
 #include <cmath>
+#include <cstdio>
 
 #include "common/driver.hpp"
 
@@ -16,10 +17,12 @@ using namespace capsule;
 
 // y' = A (y - c) - 0.1 (y_0 - c_0)^2 e_0: rates 1 to 2000 (stiff), a superdiagonal coupling
 // (nonsymmetric), steady at c; y_0 is the "length" the history records.
+// With drift, every rate is scaled by 1 + 3 y_0 / c_0 (up to fourfold as y_0 reaches c_0):
+// the Jacobian drifts along the trajectory and a preconditioner ages.
 class StiffToy final : public common::Dynamics {
  public:
   static constexpr int n = 40;
-  StiffToy() : a_(Eigen::MatrixXd::Zero(n, n)), c_(n) {
+  explicit StiffToy(bool drift = false) : drift_(drift), a_(Eigen::MatrixXd::Zero(n, n)), c_(n) {
     for (int i = 0; i < n; ++i) {
       a_(i, i) = -std::pow(2000.0, static_cast<double>(i) / (n - 1));
       if (i + 1 < n) a_(i, i + 1) = 0.5 * std::abs(a_(i, i));
@@ -32,13 +35,15 @@ class StiffToy final : public common::Dynamics {
     ++rhs_;
     const Eigen::Map<const Eigen::VectorXd> v(y, n);
     Eigen::Map<Eigen::VectorXd> f(ydot, n);
-    f = a_ * (v - c_);
+    f = scale(y) * (a_ * (v - c_));
     f[0] -= 0.1 * (v[0] - c_[0]) * (v[0] - c_[0]);
     return true;
   }
   bool jacobian(const double* y, double* jac) override {
+    const Eigen::Map<const Eigen::VectorXd> v(y, n);
     Eigen::Map<Eigen::MatrixXd> j(jac, n, n);
-    j = a_;
+    j = scale(y) * a_;
+    if (drift_) j.col(0) += (3.0 / c_[0]) * (a_ * (v - c_));
     j(0, 0) -= 0.2 * (y[0] - c_[0]);
     return true;
   }
@@ -60,14 +65,18 @@ class StiffToy final : public common::Dynamics {
   long float_jacobians = 0;
 
  private:
+  double scale(const double* y) const { return drift_ ? 1.0 + 3.0 * y[0] / c_[0] : 1.0; }
+  bool drift_;
   Eigen::MatrixXd a_;
   Eigen::VectorXd c_;
   long rhs_ = 0;
 };
 
-common::DriverResult run(StiffToy& m, common::LinearSolver ls, double rtol, int restart_steps) {
+common::DriverResult run(StiffToy& m, common::LinearSolver ls, double rtol, int restart_steps,
+                         double preconditioner_cost = 0.0) {
   common::Integration how;
   how.linear_solver = ls;
+  how.preconditioner_cost = preconditioner_cost;
   how.t_end = 3.0;
   how.rtol = rtol, how.atol = 1e-2 * rtol;
   how.restart_steps = restart_steps;
@@ -123,4 +132,27 @@ TEST(KrylovBdf, RestartsKeepTheTrajectoryAndCostNoMoreThanTheDenseRoutes) {
   // The Jacobian in use is handed back at a restart as on the dense route (whose first step
   // after it may still ask for a fresh one when it fails).
   EXPECT_LE(restarted.jacobian_evaluations, dense.jacobian_evaluations);
+}
+
+// The renewal by counts: where the Jacobian drifts, an aged preconditioner costs GMRES
+// iterations; renewed once they have cost a renewal (here 0.25 n = 10 iterations), the run
+// takes more Jacobians and fewer right-hand sides, on the same trajectory. Without the rule
+// CVODE renews on failures or every 51 steps, and a restart (every 10 steps here) hands the
+// old Jacobian back even at the retries of its first step.
+TEST(KrylovBdf, AnAgedPreconditionerIsRenewedByItsIterationCount) {
+  for (const int restart_steps : {0, 10}) {
+    StiffToy plain_toy(true), counted_toy(true), tight_toy(true);
+    const common::DriverResult plain =
+        run(plain_toy, common::LinearSolver::KrylovFloatLu, 1e-5, restart_steps);
+    const common::DriverResult counted =
+        run(counted_toy, common::LinearSolver::KrylovFloatLu, 1e-5, restart_steps, 0.25);
+    const common::DriverResult tight = run(tight_toy, common::LinearSolver::BlockedLu, 1e-9, 0);
+    ASSERT_EQ(counted.outcome, common::Outcome::TimeLimit) << counted.note;
+    EXPECT_GT(counted.jacobian_evaluations, plain.jacobian_evaluations) << restart_steps;
+    EXPECT_LT(counted.rhs_evaluations, plain.rhs_evaluations) << restart_steps;
+    EXPECT_LT(largest_gap(counted.history.length, tight.history.length), 1e-3);
+    std::printf("restarts every %d steps: J %ld -> %ld, rhs %ld -> %ld\n", restart_steps,
+                plain.jacobian_evaluations, counted.jacobian_evaluations, plain.rhs_evaluations,
+                counted.rhs_evaluations);
+  }
 }

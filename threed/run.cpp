@@ -317,6 +317,7 @@ common::RunResult run(const common::Scene& s, const RunControl& control,
   // to the 13 min of the solve).
   if ((!dense_fits || control.krylov_time_stepping) && !s.steady_solve) {
     how.linear_solver = common::LinearSolver::KrylovFloatLu;
+    how.preconditioner_cost = common::SteadySolveOptions{}.jacobian_cost;
     c.time_stepping = true;
   }
   if (c.time_stepping && how.stepper == common::Stepper::Bdf)
