@@ -73,6 +73,9 @@ void iteration_counts(const CallbackData& d, long& newton, long& gmres) {
   newton += d.newton_before, gmres += d.gmres_before;
 }
 
+// Newton iterations over which a fresh preconditioner's GMRES rate is measured.
+constexpr long kFreshRateNewtonIterations = 4;
+
 // Whether the preconditioner has gone stale by the iterations it costs: once the GMRES
 // iterations beyond its rate just after its J was taken have cost as much as a renewal (so
 // the renewals never cost more than twice what the best times would: the ski-rental rule).
@@ -81,8 +84,8 @@ bool precond_stale(CallbackData& d) {
   if (d.renewal_cost <= 0.0) return false;
   long newton = 0, gmres = 0;
   iteration_counts(d, newton, gmres);
-  if (d.fresh_rate < 0.0) {  // the fresh rate over a few Newton iterations first
-    if (newton - d.newton_mark < 4) return false;
+  if (d.fresh_rate < 0.0) {  // the fresh rate first
+    if (newton - d.newton_mark < kFreshRateNewtonIterations) return false;
     d.fresh_rate = double(gmres - d.gmres_mark) / double(newton - d.newton_mark);
     d.newton_mark = newton, d.gmres_mark = gmres;
     return false;
@@ -104,9 +107,8 @@ int rhs_callback(sunrealtype, N_Vector y, N_Vector ydot, void* data) {
 }
 
 // Whether the Jacobian in use is handed back instead of a fresh one: at the first call after
-// a restart, and at the retries of the first step after it (see CallbackData::retries_left).
-// Measured at 3D level 2 (GMRES route, a restart every 10 steps, to t = 0.5): a fresh J after
-// every restart but one; at level 4 each cost a J and an LU (600-1400 s on a loaded machine,
+// a restart, and at the retries of the first step after it (CallbackData::retries_left). At
+// level 4, a fresh one after each restart cost a J and an LU (600-1400 s on a loaded machine,
 // against 15-45 s for a sample interval between restarts).
 bool hand_back(CallbackData& d) {
   if (d.reuse_next) {
