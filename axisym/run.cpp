@@ -144,6 +144,23 @@ class AxisymDynamics final : public common::Dynamics {
     m_.set_ca(ca);
     return true;
   }
+  // Where a run stalls, a node pressed onto the wall is the usual reason (above Ca_max the film
+  // thins as the capsule lengthens).
+  std::string describe_limits(const double* y) const override {
+    if (m_.options().scene == SceneKind::Extension) return {};
+    m_.unpack(y);
+    const Meridian& mer = m_.meridian();
+    double gap = INFINITY, z = 0.0;
+    for (int i = 1; i + 1 < mer.nodes(); ++i) {
+      const double g = m_.wall_radius(mer.z()[i]) - mer.r()[i];
+      if (g < gap) gap = g, z = mer.z()[i];
+    }
+    if (!std::isfinite(gap)) return {};
+    char line[200];
+    std::snprintf(line, sizeof line,
+                  "the membrane node nearest the wall is %.2g ell from it (z = %.3f)", gap, z);
+    return line;
+  }
   long rhs_evaluations() const override { return m_.rhs_evaluations(); }
   // The steady solve of the pore scene: the volume relaxed to the initial one along its
   // gradient, the centroid to z = 0 by a uniform axial translation.

@@ -71,6 +71,7 @@ capsule_test(common/test_layers.cpp)
 capsule_test(common/test_reference_data.cpp)
 capsule_test(common/verify_run_folder.cpp capsule_run HDF5::HDF5)
 capsule_test(common/verify_run_driver.cpp)
+capsule_test(common/verify_stall.cpp)
 
 # axisym/
 foreach(t test_axisym_operators test_meridian test_ring_kernel verify_axisym study_refinement)

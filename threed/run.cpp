@@ -25,7 +25,8 @@ ModelOptions model_options(const common::Scene& s) {
     o.a = s.size_ratio;
     o.wall.shape = s.pore == common::PoreKind::Square ? PoreShape::Square : PoreShape::Circle;
     // Wall resolution follows the capsule level: the paper's 0.14 ell at level 3.
-    static const double fine[] = {0.0, 0.35, 0.2, 0.14, 0.1, 0.07};
+    // Level 1 has level 2's wall: at 0.35 ell its rear fold reached the wall (docs/method.md).
+    static const double fine[] = {0.0, 0.2, 0.2, 0.14, 0.1, 0.07};
     o.wall.fine = s.wall_mesh > 0.0 ? s.wall_mesh : fine[s.mesh];
     o.wall.coarse = 1.6 * o.wall.fine;
   }
@@ -129,6 +130,25 @@ class ThreeDDynamics final : public common::Dynamics {
   bool set_ca(double ca) override {
     m_.set_ca(ca);
     return true;
+  }
+  // Where a run stalls, a node pressed onto the wall is the usual reason: the film under it is
+  // thinner than the wall mesh resolves, so nothing holds it off the wall.
+  std::string describe_limits(const double* y) const override {
+    if (!pore_) return {};
+    const Points x = positions(y);
+    const WallOptions& w = m_.options().wall;
+    double gap = INFINITY, z = 0.0;
+    for (int i = 0; i < x.rows(); ++i) {
+      const double r = w.shape == PoreShape::Circle ? std::hypot(x(i, 0), x(i, 1))
+                                                    : std::max(std::abs(x(i, 0)), std::abs(x(i, 1)));
+      if (1.0 - r < gap) gap = 1.0 - r, z = x(i, 2);
+    }
+    char line[240];
+    std::snprintf(line, sizeof line,
+                  "the membrane node nearest the wall is %.2g ell from it (z = %.3f); a gap far "
+                  "below the wall's element size (%.3g ell, --wall-mesh) is not resolved",
+                  gap, z, w.fine);
+    return line;
   }
   long rhs_evaluations() const override { return m_.rhs_evaluations(); }
   // The steady solve of the pore scene: relax the volume to the initial shape's along the
@@ -253,7 +273,9 @@ void final_shape(const Model& model, const Points& x, common::RunResult& res) {
   // compression zone uses tau2 averaged over about two element sizes.
   const int window = 12;
   res.metrics = common::profile_metrics(res.profile, window);
-  res.note = "compression zones from tau2 averaged over 12 profile points (about two elements)";
+  const std::string zones =
+      "compression zones from tau2 averaged over 12 profile points (about two elements)";
+  res.note = res.note.empty() ? zones : res.note + "; " + zones;
   res.cross_section = cross_section(m, x, zc);
   res.folds = folds(model, m, x, res.metrics, zc);
   res.velocity = res.history.velocity.back();

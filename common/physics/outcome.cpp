@@ -42,6 +42,8 @@ std::string_view outcome_name(Outcome o) {
       return "time_limit";
     case Outcome::UnstableEquilibrium:
       return "unstable_equilibrium";
+    case Outcome::Stalled:
+      return "stalled";
   }
   std::abort();
 }

@@ -10,13 +10,16 @@ namespace capsule::common {
 /// UnstableEquilibrium: a steady solve (`--steady`) found a shape that does not move but that
 /// time stepping leaves (an eigenvalue with positive real part, or a verification run that
 /// left it): not the steady state of the flow.
+/// Stalled: the run stopped making progress in model time (its steps fell to the smallest
+/// step, or no step was accepted over the run's watchdog span); the note says why.
 enum class Outcome {
   Steady,
   ContinuousElongation,
   ContinuousDeformation,
   Diverged,
   TimeLimit,
-  UnstableEquilibrium
+  UnstableEquilibrium,
+  Stalled
 };
 std::string_view outcome_name(Outcome o);
 

@@ -10,6 +10,7 @@
 
 #include "common/run/fault_seam.hpp"
 #include "common/run/live_files.hpp"
+#include "common/solvers/time_integrator.hpp"
 
 namespace capsule::common {
 
@@ -23,13 +24,69 @@ double seconds_since(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
+// The stall watchdog. Model time must advance by kProgress (a thousandth of the sample
+// interval, in ell / V) within kCreepSteps steps, or the steps carry the run nowhere (a node
+// pressed onto the wall makes every larger step leave the fluid, and CVODE shrinks its steps
+// to round-off and goes on for ever); and within a span of wall time that scales with the
+// run's own cost (a level-4 step with its Jacobian and LU takes minutes): ten times the
+// longest wall time the run has taken to advance by kProgress, at least kMinStallSeconds.
+constexpr double kProgress = 1e-4;
+constexpr long kCreepSteps = 100;
+constexpr double kMinStallSeconds = 120.0;
+
+class Watchdog {
+ public:
+  enum class Verdict { Going, Creeping, Idle };
+  explicit Watchdog(double fixed_span) : fixed_(fixed_span) {}
+  /// Integration::keep_going: false once the steps creep or the span has passed idle.
+  bool keep_going(double t, long segment_steps) {
+    if (segment_steps < segment_steps_) base_ += segment_steps_;  // a restart
+    segment_steps_ = segment_steps;
+    const long steps = base_ + segment_steps;
+    const auto now = Clock::now();
+    if (!std::isfinite(mark_) || std::abs(t - mark_) >= kProgress) {
+      if (std::isfinite(mark_))
+        longest_ = std::max(longest_, std::chrono::duration<double>(now - last_).count());
+      mark_ = t, mark_steps_ = steps, last_ = now;
+      return true;
+    }
+    if (steps - mark_steps_ >= kCreepSteps) verdict_ = Verdict::Creeping;
+    else if (idle() > span()) verdict_ = Verdict::Idle;
+    return verdict_ == Verdict::Going;
+  }
+  /// The driver's own work between advances (samples, checkpoints) is not the integrator's.
+  void resume() { last_ = Clock::now(); }
+  double span() const { return fixed_ > 0 ? fixed_ : std::max(kMinStallSeconds, 10 * longest_); }
+  double idle() const { return seconds_since(last_); }
+  Verdict verdict() const { return verdict_; }
+
+ private:
+  const double fixed_;
+  double mark_ = NAN;  // the model time at the last progress
+  long mark_steps_ = 0, base_ = 0, segment_steps_ = 0;
+  double longest_ = 0.0;
+  Clock::time_point last_ = Clock::now();
+  Verdict verdict_ = Verdict::Going;
+};
+
+Integration watched(const Integration& how, Watchdog& dog) {
+  Integration w = how;
+  if (w.stepper == Stepper::ExplicitFixed) return w;
+  w.keep_going = [&dog](double t, long steps) {
+    reach(FaultPoint::Evaluation);
+    return dog.keep_going(t, steps);
+  };
+  return w;
+}
+
 // One run of the driver: the loop of drive() and the steps it is made of.
 class DriverRun {
  public:
   DriverRun(Dynamics& m, const Integration& how, const RunControl& control,
             const std::string& scene_json, const Checkpoint* from)
       : m_(m),
-        how_(how),
+        dog_(control.stall_seconds),
+        how_(watched(how, dog_)),
         control_(control),
         scene_json_(scene_json),
         n_(m.state_size()),
@@ -40,7 +97,7 @@ class DriverRun {
         restart_steps_(from ? from->restart_steps : how.restart_steps),
         steps_before_(from ? from->steps : 0),
         rhs_before_(from ? from->rhs : 0),
-        integ_(m, how, t_, start_state(m, from), from ? from->h : 0.0,
+        integ_(m, how_, t_, start_state(m, from), from ? from->h : 0.0,
                from ? from->jacobian_state : std::vector<double>{}),
         detector_(control.criteria),
         snapshot_every_(
@@ -59,10 +116,10 @@ class DriverRun {
     }
     status("running");
     while (!outcome_ && t_ < how_.t_end - 1e-12) {
+      dog_.resume();
       const int flag = integ_.advance(std::min(how_.t_end, t_ + control_.sample_interval), t_);
       if (flag < 0) {
-        outcome_ = Outcome::Diverged;
-        res_.note = "integrator failed (flag " + std::to_string(flag) + "): " + integ_.message();
+        failed(flag);
         break;
       }
       outcome_ = sample();
@@ -103,6 +160,40 @@ class DriverRun {
     samples_ = static_cast<long>(res_.history.t.size());
     res_.snapshots = from.snapshots;
     res_.checkpoints = from.written;
+  }
+
+  // Why the integrator gave up: a stall (the watchdog, or steps at the floor) or divergence.
+  void failed(int flag) {
+    const IntegratorStats st = integ_.stats();
+    char line[400];
+    std::snprintf(line, sizeof line,
+                  "at t = %.6g: last step %.3g, next %.3g, order %d; in this segment %ld steps, "
+                  "%ld error-test and %ld Newton convergence failures",
+                  st.t_reached, st.last_step, st.next_step, st.order, st.steps,
+                  st.error_test_failures, st.convergence_failures);
+    std::string why;
+    if (integ_.stopped() && dog_.verdict() == Watchdog::Verdict::Creeping) {
+      outcome_ = Outcome::Stalled;
+      char head[160];
+      std::snprintf(head, sizeof head,
+                    "%ld steps advanced model time by less than %g (the steps fell to round-off) ",
+                    kCreepSteps, kProgress);
+      why = head;
+    } else if (integ_.stopped()) {
+      outcome_ = Outcome::Stalled;
+      char head[160];
+      std::snprintf(head, sizeof head,
+                    "model time advanced by less than %g over %.0f s of wall time (the stall "
+                    "watchdog's span) ",
+                    kProgress, dog_.idle());
+      why = head;
+    } else {
+      outcome_ = Outcome::Diverged;
+      why = "integrator failed (flag " + std::to_string(flag) + "): " + integ_.message() + "; ";
+    }
+    res_.note = why + line;
+    const std::string limits = m_.describe_limits(integ_.y());
+    if (!limits.empty()) res_.note += "; " + limits;
   }
 
   std::optional<Outcome> sample() {
@@ -188,7 +279,8 @@ class DriverRun {
   long total_rhs() const { return rhs_before_ + m_.rhs_evaluations(); }
 
   Dynamics& m_;
-  const Integration& how_;
+  Watchdog dog_;
+  const Integration how_;
   const RunControl& control_;
   const std::string& scene_json_;
   const int n_;

@@ -58,6 +58,9 @@ struct RunControl {
   /// 3D: time stepping by the Krylov route (LinearSolver::KrylovFloatLu) even where the dense
   /// matrices fit (bench and tests compare the two; a run uses it only where they do not).
   bool krylov_time_stepping = false;
+  /// The stall watchdog's span: the wall seconds without an accepted step after which the
+  /// run ends `stalled` (0: ten times the longest step so far, at least two minutes).
+  double stall_seconds = 0.0;
 };
 
 /// The memory a run may plan for: 0.8 of the machine's physical memory, in bytes.

@@ -13,6 +13,7 @@ enum class FaultPoint {
   CheckpointWritten,  // after checkpoint.h5 and status.json are in place
   WritingResults,     // write_run begins: summary.json and the result files follow
   BeforeRename,       // a file's temporary is written and about to be renamed over it
+  Evaluation,         // time stepping: a right-hand side or a Jacobian is about to be evaluated
 };
 
 /// Installs `hook` (an empty function removes it); for test harnesses only.

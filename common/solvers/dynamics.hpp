@@ -5,6 +5,7 @@
 
 #include <Eigen/Core>
 #include <optional>
+#include <string>
 #include <vector>
 
 namespace capsule::common {
@@ -59,6 +60,9 @@ class Dynamics {
   /// where the model cannot change it in place.
   virtual bool set_ca(double /*ca*/) { return false; }
   virtual long rhs_evaluations() const = 0;
+  /// What may hold a state back, in words for a run's note (for instance the membrane node
+  /// nearest the wall and its gap); empty where the model has nothing to say.
+  virtual std::string describe_limits(const double* /*y*/) const { return {}; }
 };
 
 }  // namespace capsule::common

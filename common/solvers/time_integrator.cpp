@@ -23,6 +23,8 @@ namespace {
 // right-hand sides and restarts come at every checkpoint.
 struct CallbackData {
   Dynamics* model;
+  const Integration* how = nullptr;
+  bool stopped = false;
   std::vector<double> jac, jac_state;
   bool reuse_next = false;
   // After a restart, CVODE asks for a fresh Jacobian at every retry of its first step (it
@@ -81,13 +83,26 @@ bool precond_stale(CallbackData& d) {
 // Retries of the first step after a restart that still use the Jacobian handed back.
 constexpr int kHandBackRetries = 3;
 
-// --- SUNDIALS callbacks: the model says false, the integrator hears "recoverable" (1).
+// Integration::keep_going at a callback: false (and stopped) once it says stop. The time and
+// steps are CVODE's (the explicit steppers are not watched: they never shrink to a stall).
+bool keep_going(CallbackData& d) {
+  if (d.stopped) return false;
+  if (!d.how->keep_going || !d.cvode) return true;
+  double t = 0.0;
+  long steps = 0;
+  CVodeGetCurrentTime(d.cvode, &t);
+  CVodeGetNumSteps(d.cvode, &steps);
+  if (!d.how->keep_going(t, steps)) d.stopped = true;
+  return !d.stopped;
+}
+
+// --- SUNDIALS callbacks: the model says false, the integrator hears "recoverable" (1); a
+// stop (keep_going) is unrecoverable (-1).
 
 int rhs_callback(sunrealtype, N_Vector y, N_Vector ydot, void* data) {
-  return static_cast<CallbackData*>(data)->model->rhs(N_VGetArrayPointer(y),
-                                                      N_VGetArrayPointer(ydot))
-             ? 0
-             : 1;
+  auto* d = static_cast<CallbackData*>(data);
+  if (!keep_going(*d)) return -1;
+  return d->model->rhs(N_VGetArrayPointer(y), N_VGetArrayPointer(ydot)) ? 0 : 1;
 }
 
 // Whether the Jacobian in use is handed back instead of a fresh one: at the first call after
@@ -110,6 +125,7 @@ bool hand_back(CallbackData& d) {
 int jacobian_callback(sunrealtype, N_Vector y, N_Vector, SUNMatrix jac, void* data, N_Vector,
                       N_Vector, N_Vector) {
   auto* d = static_cast<CallbackData*>(data);
+  if (!keep_going(*d)) return -1;
   double* out = SUNDenseMatrix_Data(jac);
   const bool reuse = hand_back(*d) && !d->jac.empty();
   if (reuse) {
@@ -136,6 +152,7 @@ constexpr double kGammaSlack = 5.0;
 int precond_setup(sunrealtype, N_Vector y, N_Vector, booleantype jok, booleantype* jcur,
                   sunrealtype gamma, void* data) {
   auto* d = static_cast<CallbackData*>(data);
+  if (!keep_going(*d)) return -1;
   const auto n = static_cast<Eigen::Index>(N_VGetLength(y));
   const double* x = N_VGetArrayPointer(y);
   // CVODE asks again at every retry of its first step (jok false while no step is taken),
@@ -308,6 +325,7 @@ TimeIntegrator::TimeIntegrator(Dynamics& m, const Integration& how, double t0,
   Impl& d = *impl_;
   d.how = how;
   d.cb.model = &m;
+  d.cb.how = &d.how;
   d.ctx = sundials::new_context();
   d.y = sundials::new_vector(m.state_size(), d.ctx);
   std::copy(y0.begin(), y0.end(), N_VGetArrayPointer(d.y.get()));
@@ -388,6 +406,30 @@ bool TimeIntegrator::derivative(double t, double* out) {
   if (flag != 0) return false;
   std::copy_n(N_VGetArrayPointer(d.dky.get()), N_VGetLength(d.y.get()), out);
   return true;
+}
+
+bool TimeIntegrator::stopped() const {
+  return impl_->cb.stopped;
+}
+
+IntegratorStats TimeIntegrator::stats() const {
+  IntegratorStats s;
+  if (void* mem = impl_->cvode.get()) {
+    CVodeGetCurrentTime(mem, &s.t_reached);
+    CVodeGetLastStep(mem, &s.last_step);
+    CVodeGetCurrentStep(mem, &s.next_step);
+    CVodeGetLastOrder(mem, &s.order);
+    CVodeGetNumSteps(mem, &s.steps);
+    CVodeGetNumErrTestFails(mem, &s.error_test_failures);
+    CVodeGetNumNonlinSolvConvFails(mem, &s.convergence_failures);
+  } else if (void* erk = impl_->erk.get()) {
+    ERKStepGetCurrentTime(erk, &s.t_reached);
+    ERKStepGetLastStep(erk, &s.last_step);
+    ERKStepGetCurrentStep(erk, &s.next_step);
+    ERKStepGetNumSteps(erk, &s.steps);
+    ERKStepGetNumErrTestFails(erk, &s.error_test_failures);
+  }
+  return s;
 }
 
 const std::string& TimeIntegrator::message() const {

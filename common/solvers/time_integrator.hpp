@@ -9,6 +9,7 @@
 // at its first step). A resumed run evaluates that Jacobian again at the state stored in the
 // checkpoint, so that it repeats the uninterrupted run bit for bit.
 
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -42,6 +43,20 @@ struct Integration {
   /// solve's calibration (SteadySolveOptions::jacobian_cost): each GMRES iteration is a
   /// right-hand side and a preconditioner solve in both.
   double preconditioner_cost = 0.0;
+  /// BDF: polled at every right-hand side and Jacobian with the time of the last accepted
+  /// step and the steps of the current segment; false stops the integration: advance()
+  /// returns a failure flag and stopped() is true. (CVODE's own smallest step is not used for
+  /// this: setting one changes its step-size choices.)
+  std::function<bool(double t_reached, long steps)> keep_going;
+};
+
+/// What the integrator did in its current segment: the report of a stall or a failure.
+struct IntegratorStats {
+  double t_reached = 0.0;   // the last accepted step's time
+  double last_step = 0.0;   // its size
+  double next_step = 0.0;   // the step it tries next
+  int order = 0;            // BDF order of the last step
+  long steps = 0, error_test_failures = 0, convergence_failures = 0;
 };
 
 /// The SUNDIALS integrator of one run segment sequence (freed in reverse order of creation).
@@ -70,6 +85,10 @@ class TimeIntegrator {
   const double* y() const;
   /// dy/dt of the integrator's solution at t (within the last step); false before the first.
   bool derivative(double t, double* out);
+  /// Whether Integration::keep_going stopped the last advance().
+  bool stopped() const;
+  /// The counters and step sizes of the current segment.
+  IntegratorStats stats() const;
   /// The integrator's last error message (why it gave up).
   const std::string& message() const;
   /// The state of the model Jacobian in use (empty before the first one).

@@ -45,7 +45,7 @@ const std::vector<SceneField>& scene_fields() {
        "entrance scene; area 5e-4)"},
       {"wall_mesh", "--wall-mesh", ValueKind::Number, "0",
        "3D wall element size over the central 4 ell in ell (ends 1.6x), in [0.03, 0.5]; "
-       "0 = by --mesh (0.35, 0.2, 0.14, 0.1, 0.07)"},
+       "0 = by --mesh (0.2, 0.2, 0.14, 0.1, 0.07)"},
       {"steady_solve", "--steady", ValueKind::Flag, "false",
        "pore scenes: solve for the steady shape directly (Newton-Krylov with pseudo-transient "
        "continuation, then a stability check and a verification run) instead of time stepping"},

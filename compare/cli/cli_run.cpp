@@ -48,6 +48,11 @@ class RunCommand final : public Subcommand {
                     "(0: the model's default by mesh level); part of the trajectory")
         ->capture_default_str()
         ->type_name("INTEGER");
+    app->add_option("--stall-seconds", stall_seconds_,
+                    "end the run `stalled` after this many wall seconds without an accepted "
+                    "step (0: ten times the longest step so far, at least 120 s)")
+        ->capture_default_str()
+        ->type_name("SECONDS");
     app->add_flag("--gmres-time-stepping", gmres_,
                   "3D: BDF Newton by GMRES on single-precision matrices (the route of level 4, "
                   "where the dense LU does not fit) also where the dense LU fits");
@@ -57,6 +62,9 @@ class RunCommand final : public Subcommand {
     if (restart_steps_ < 0)
       return input_error("run", "--restart-steps: " + std::to_string(restart_steps_) +
                                     " is not allowed; allowed: an integer >= 0");
+    if (!(stall_seconds_ >= 0.0) || !std::isfinite(stall_seconds_))
+      return input_error("run", "--stall-seconds: " + std::to_string(stall_seconds_) +
+                                    " is not allowed; allowed: a number of seconds >= 0");
     if (app->count("--resume") > 0) return resume();
     common::Scene s;
     if (const auto err = case_scene(s)) return input_error("run", *err);
@@ -182,19 +190,27 @@ class RunCommand final : public Subcommand {
     control.folder = out;
     control.restart_steps = restart_steps_;
     control.krylov_time_stepping = gmres_;
+    control.stall_seconds = stall_seconds_;
     set_first_guess(s, control, from != nullptr);
     common::RunResult r = s.model == common::ModelKind::ThreeD ? threed::run(s, control, from)
                                                                : axisym::run(s, control, from);
     r.model_reason = reason;
     common::write_run(r, out);
-    // The run is complete: its checkpoint would only let a user redo the end of it.
-    fs::remove(out / "checkpoint.h5");
+    // The run is complete: its checkpoint would only let a user redo the end of it. A stalled
+    // run keeps it: the last state before the stall, to resume from with other settings.
+    if (r.outcome != common::Outcome::Stalled) fs::remove(out / "checkpoint.h5");
     std::printf(
         "%s at t = %.3g after %ld steps, %ld rhs, %.1f s: L = %.4f, L_a = %.4f, v = %.4f, "
         "volume = %.5f\nwrote %s\n",
         std::string(common::outcome_name(r.outcome)).c_str(), r.time, r.steps, r.rhs_evaluations,
         r.wall_seconds, r.metrics.length, r.metrics.axial_length, r.velocity, r.volume,
         out.string().c_str());
+    if ((r.outcome == common::Outcome::Stalled || r.outcome == common::Outcome::Diverged) &&
+        !r.note.empty()) {
+      std::fflush(stdout);
+      std::fprintf(stderr, "%s: %s\n", std::string(common::outcome_name(r.outcome)).c_str(),
+                   r.note.c_str());
+    }
     if (r.folds)
       std::printf(
           "folds: the membrane is hoop-compressed over %zu zone(s) (cross-section RMS %.4f ell "
@@ -208,6 +224,7 @@ class RunCommand final : public Subcommand {
   std::string case_file_, resume_;
   bool overwrite_ = false;
   int restart_steps_ = 0;
+  double stall_seconds_ = 0.0;
   bool gmres_ = false;
 };
 
