@@ -22,7 +22,7 @@ endif()
 
 add_library(capsule_run
   run/driver.cpp run/live_files.cpp run/checkpoint.cpp run/io.cpp run/run_output.cpp
-  run/run_folder.cpp run/steady_drive.cpp run/fault_seam.cpp run/version.cpp)
+  run/run_folder.cpp run/steady_drive.cpp run/fault_seam.cpp run/version.cpp run/interrupt.cpp)
 target_include_directories(capsule_run PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(capsule_run PUBLIC capsule_physics capsule_solvers nlohmann_json::nlohmann_json
   PRIVATE HDF5::HDF5)

@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "common/run/fault_seam.hpp"
+#include "common/run/interrupt.hpp"
 #include "common/run/live_files.hpp"
 #include "common/solvers/time_integrator.hpp"
 
@@ -74,7 +75,7 @@ Integration watched(const Integration& how, Watchdog& dog) {
   if (w.stepper == Stepper::ExplicitFixed) return w;
   w.keep_going = [&dog](double t, long steps) {
     reach(FaultPoint::Evaluation);
-    return dog.keep_going(t, steps);
+    return interrupt_signal() == 0 && dog.keep_going(t, steps);
   };
   return w;
 }
@@ -115,11 +116,16 @@ class DriverRun {
       samples_ = 1;
     }
     status("running");
-    while (!outcome_ && t_ < how_.t_end - 1e-12) {
+    const InterruptPolling polling;  // a signal stops the steps, not the process
+    while (!outcome_ && !res_.interrupted_by && t_ < how_.t_end - 1e-12) {
       dog_.resume();
       const int flag = integ_.advance(std::min(how_.t_end, t_ + control_.sample_interval), t_);
       if (flag < 0) {
         failed(flag);
+        break;
+      }
+      if (interrupt_signal() != 0) {  // the explicit steppers are not polled within a sample
+        res_.interrupted_by = interrupt_signal();
         break;
       }
       outcome_ = sample();
@@ -137,7 +143,7 @@ class DriverRun {
     res_.linear_setups = setups_before_ + integ_.linear_setups();
     res_.state.assign(integ_.y(), integ_.y() + n_);
     res_.wall_seconds = wall_before_ + seconds_since(start_);
-    status(std::string(outcome_name(res_.outcome)));
+    status(res_.interrupted_by ? "interrupted" : std::string(outcome_name(res_.outcome)));
     return std::move(res_);
   }
 
@@ -172,6 +178,10 @@ class DriverRun {
                   st.t_reached, st.last_step, st.next_step, st.order, st.steps,
                   st.error_test_failures, st.convergence_failures);
     std::string why;
+    if (integ_.stopped() && interrupt_signal() != 0) {
+      res_.interrupted_by = interrupt_signal();
+      return;
+    }
     if (integ_.stopped() && dog_.verdict() == Watchdog::Verdict::Creeping) {
       outcome_ = Outcome::Stalled;
       char head[160];
@@ -335,6 +345,7 @@ Integration integration(const IntegrationDefaults& d, double t_end, double dt,
 void fill_from_driver(RunResult& r, DriverResult&& d) {
   r.outcome = d.outcome;
   r.steady_residual = d.steady_residual;
+  r.interrupted_by = d.interrupted_by;
   r.time = d.time;
   r.steps = d.steps;
   r.rhs_evaluations = d.rhs_evaluations;

@@ -95,6 +95,7 @@ struct DriverResult {
   std::vector<double> state;  // the final state (the last one reached, even if diverged)
   std::vector<Snapshot> snapshots;
   std::string note;              // why the integrator gave up, if it did
+  int interrupted_by = 0;        // the signal that stopped the run (interrupt.hpp), or 0
   double steady_residual = NAN;  // the steady criterion's value over the last window
 };
 

@@ -82,6 +82,9 @@ struct SteadySolveReport {
 };
 
 struct RunResult {
+  /// Stopped by SIGINT or SIGTERM (common/run/interrupt.hpp): no outcome, nothing to write;
+  /// the checkpoint and live files stay for --resume.
+  int interrupted_by = 0;
   Scene scene;
   ModelKind model = ModelKind::Axisym;  // the model that ran (never Auto)
   std::string model_reason;

@@ -10,6 +10,7 @@
 #include <fstream>
 #include <set>
 
+#include "common/run/interrupt.hpp"
 #include "compare/cases/case_file.hpp"
 #include "compare/cases/results.hpp"
 #include "compare/cases/scene_text.hpp"
@@ -45,7 +46,7 @@ class CaseLock {
 Attempt run_in(const std::string& program, const fs::path& dir, double cpu_limit = 0) {
   const CaseLock lock(dir);
   if (!lock.acquired()) return Attempt::Busy;
-  if (fs::exists(dir / "summary.json")) return Attempt::Finished;  // finished meanwhile
+  if (has_summary(dir)) return Attempt::Finished;  // finished meanwhile
   fs::remove_all(dir / "partial");
   const std::string limit =
       cpu_limit > 0 ? "prlimit --cpu=" + std::to_string(std::lround(cpu_limit)) + " " : "";
@@ -53,7 +54,7 @@ Attempt run_in(const std::string& program, const fs::path& dir, double cpu_limit
                           shell_quoted((dir / "input.toml").string()) + " --out " +
                           shell_quoted((dir / "partial").string()) + " > " +
                           shell_quoted((dir / "run.log").string()) + " 2>&1";
-  const int status = std::system(cmd.c_str());
+  const int status = common::run_child(cmd);
   const bool ok = status == 0 && fs::exists(dir / "partial" / "summary.json");
   if (ok) {
     for (const auto& e : fs::directory_iterator(dir / "partial"))
@@ -76,6 +77,7 @@ bool run_case(const std::string& program, const CaseRun& c, bool quiet) {
     std::fprintf(stderr, "%s: %s\n", c.label.c_str(),
                  a == Attempt::Finished ? read_summary(c.dir).value("outcome", "?").c_str()
                  : a == Attempt::Busy   ? "left to the process already running it"
+                 : common::interrupt_signal() ? "interrupted"
                                         : "failed (see run.log)");
   return a != Attempt::Failed;
 }
@@ -114,6 +116,19 @@ std::string foreign_case(const CaseRun& c) {
 
 nlohmann::json read_summary(const fs::path& dir) {
   return read_json(dir / "summary.json");
+}
+
+bool has_summary(const fs::path& dir) {
+  const nlohmann::json s = read_summary(dir);
+  return s.is_object() && s.contains("outcome") && s["outcome"].is_string();
+}
+
+bool case_running(const fs::path& dir) {
+  const int fd = ::open((dir / ".lock").c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return false;
+  const bool held = ::flock(fd, LOCK_SH | LOCK_NB) != 0;
+  ::close(fd);
+  return held;
 }
 
 }  // namespace capsule::compare

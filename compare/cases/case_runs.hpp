@@ -42,5 +42,10 @@ std::string shell_quoted(const std::string& s);
 
 /// dir/summary.json, or null when there is none (the case did not finish).
 nlohmann::json read_summary(const std::filesystem::path& dir);
+/// Whether dir holds a finished run: a summary.json that parses, with an outcome (one cut
+/// short by a full disk or a kill is not, and its case runs again).
+bool has_summary(const std::filesystem::path& dir);
+/// Whether another process holds dir's case lock (it is running that case now).
+bool case_running(const std::filesystem::path& dir);
 
 }  // namespace capsule::compare

@@ -1,5 +1,6 @@
 #include "compare/cases/scene_text.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <set>
@@ -179,11 +180,30 @@ std::optional<common::Scene> folder_scene(const fs::path& dir) {
   return s;
 }
 
-std::string out_problem(const std::filesystem::path& out) {
+std::string out_problem(const std::filesystem::path& out, const OutKind* kind) {
+  std::error_code ec;
+  if (fs::is_symlink(out, ec) && !fs::exists(out, ec))
+    return "--out: " + out.string() + " is not allowed; allowed: a folder (it is a symbolic "
+           "link to " + fs::read_symlink(out, ec).string() + ", which does not exist)";
   const std::string why = common::check_output_dir(out);
-  return why.empty() ? why
-                     : "--out: " + out.string() + " is not allowed; allowed: a writable folder (" +
-                           why + ")";
+  if (!why.empty())
+    return "--out: " + out.string() + " is not allowed; allowed: a writable folder (" + why + ")";
+  if (!kind || !fs::is_directory(out, ec)) return "";
+  for (const std::string& m : kind->markers)
+    if (fs::exists(out / m, ec)) return "";
+  std::vector<std::string> foreign;
+  for (const auto& e : fs::directory_iterator(out, ec)) {
+    const std::string name = e.path().filename().string();
+    if (std::find(kind->also.begin(), kind->also.end(), name) == kind->also.end())
+      foreign.push_back(name);
+  }
+  if (foreign.empty()) return "";
+  std::sort(foreign.begin(), foreign.end());
+  std::string list;
+  for (std::size_t i = 0; i < foreign.size() && i < 3; ++i) list += (i ? ", " : "") + foreign[i];
+  if (foreign.size() > 3) list += ", ... (" + std::to_string(foreign.size()) + " entries)";
+  return "--out: " + out.string() + " is not allowed; allowed: a new or empty folder, or " +
+         kind->what + " (it holds " + list + " and no " + kind->markers.front() + ")";
 }
 
 std::string resolve_model(common::Scene& s) {

@@ -62,8 +62,19 @@ std::vector<std::string> split_list(const std::string& text);
 /// The items of a comma-separated option value, strictly: nullopt for an empty list or an
 /// empty item ("", "a,", ",a", "a,,b"), which split_list would silently drop or keep.
 std::optional<std::vector<std::string>> strict_list(const std::string& text);
-/// The --out check of every command: empty when out may be written, else the message.
-std::string out_problem(const std::filesystem::path& out);
+/// What a command's output folder may already be: its own kind, known by a file or folder the
+/// command always writes there (any of `markers`), or a folder holding nothing but `also` (the
+/// files a sweep puts in a case folder before its run). `what` names the kind in the refusal,
+/// as "a sweep folder".
+struct OutKind {
+  std::string what;
+  std::vector<std::string> markers, also;
+};
+/// The --out check of every command: empty when out may be written, else the message. A folder
+/// is refused when it is not writable, or when it holds anything and is not of the command's
+/// kind (`kind`; none: any folder), so that nothing a user made is mixed with or replaced by
+/// a command's files.
+std::string out_problem(const std::filesystem::path& out, const OutKind* kind = nullptr);
 /// The first parameter that changes a result (every scene field but threads, out, quiet)
 /// in which `found` differs from `wanted`, as "--size-ratio 0.9, not 0.8"; empty if none.
 std::string scene_difference(const common::Scene& found, const common::Scene& wanted);

@@ -71,12 +71,23 @@ std::string scene_list(const RawScene& raw, const std::string& key, const std::s
   return "";
 }
 
+OutKind study_kind(const std::string& name) {
+  const std::string table = name == "stability"   ? "stability.csv"
+                            : name == "film"        ? "film.json"
+                            : name == "folds"       ? "folds.csv"
+                            : name == "convergence" ? "convergence.json"
+                                                    : "work_precision.csv";
+  // work-precision: a killed study is resumed in its folder, whose runs/ it has begun.
+  if (name == "work-precision") return {"a study work-precision folder", {table, "runs"}, {}};
+  return {"a study " + name + " folder", {table}, {}};
+}
+
 std::string choose_out(const CLI::App& app, const std::string& given, const fs::path& fallback,
-                       fs::path& out) {
+                       fs::path& out, const OutKind& kind) {
   if (app.count("--out") > 0 && given.empty())
     return "--out: \"\" is not allowed; allowed: a folder name (leave --out out for the default)";
   out = app.count("--out") > 0 ? fs::path(given) : fallback;
-  return out_problem(out);
+  return out_problem(out, &kind);
 }
 
 std::string unused_option(const CLI::App& app, const std::vector<std::string>& used,

@@ -29,10 +29,17 @@ std::filesystem::path default_out(const std::string& prefix, const common::Scene
 std::string scene_list(const RawScene& raw, const std::string& key, const std::string& flag,
                        const std::string& text, const std::string& range,
                        std::vector<double>& values);
+/// The kinds of output folder that more than one command checks (OutKind).
+inline const OutKind kRunFolder{"a run folder", {"case.toml"}, {"input.toml", "run.log", "run.lock"}};
+inline const OutKind kSweepFolder{"a sweep folder", {"sweep.json"}, {}};
+inline const OutKind kWorkPrecisionCache{"a work-precision cache", {"reference", "a0.9_ca0.01"}, {}};
+/// A study's folder, known by the table the study NAME always writes.
+OutKind study_kind(const std::string& name);
 /// The --out folder of a command: the given one when the option was given (an empty name
 /// is refused, not replaced by the default), else `fallback`. Returns out_problem's line.
 std::string choose_out(const CLI::App& app, const std::string& given,
-                       const std::filesystem::path& fallback, std::filesystem::path& out);
+                       const std::filesystem::path& fallback, std::filesystem::path& out,
+                       const OutKind& kind);
 /// The first option given to app that its mode does not use (not in `used`), as the line
 /// "<flag>: <value> is not allowed; allowed: <mode> takes <used>"; empty when none.
 std::string unused_option(const CLI::App& app, const std::vector<std::string>& used,

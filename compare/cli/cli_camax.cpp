@@ -55,7 +55,8 @@ class CamaxCommand final : public Subcommand {
       o.first_pair = {{*a, *b}};
     }
     std::filesystem::path out;
-    if (const std::string e = choose_out(*app, s.out, default_out("camax", s), out); !e.empty())
+    if (const std::string e = choose_out(*app, s.out, default_out("camax", s), out,
+                                              {"a camax folder", {"camax.json", "probes"}, {}}); !e.empty())
       return input_error("camax", e);
     return exit_status([&] { return camax_command(s, o, out); });
   }

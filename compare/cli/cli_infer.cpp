@@ -83,7 +83,8 @@ class InferCommand final : public Subcommand {
       } catch (const std::exception& e) {
         return input_error("infer",
                            "--database: " + std::string(e.what()) +
-                               " is not allowed; allowed: a database.csv of capsule sweep");
+                               "; allowed: a database.csv of capsule sweep (one scene, a row per "
+                               "case, finite values)");
       }
     }
     std::unique_ptr<AxisymModel> axisym;

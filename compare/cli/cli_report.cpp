@@ -34,13 +34,14 @@ class ReportCommand final : public Subcommand {
 
   int execute() override {
     std::filesystem::path out;
-    if (const std::string e = choose_out(*app, out_, "docs", out); !e.empty())
+    if (const std::string e = choose_out(*app, out_, "docs", out,
+                                              {"a records folder", {"validation.md", "performance.md"}, {}}); !e.empty())
       return input_error("report", e);
     if (app->count("--cache") > 0 && cache_.empty())
       return input_error("report", "--cache: \"\" is not allowed; allowed: a folder name");
     const std::filesystem::path cache =
         cache_.empty() ? data_dir() / "work_precision" : std::filesystem::path(cache_);
-    if (const std::string e = out_problem(cache); !e.empty())
+    if (const std::string e = out_problem(cache, &kWorkPrecisionCache); !e.empty())
       return input_error("report", "--cache" + e.substr(e.find(':')));
     return exit_status([&] { return report_command(program_, runs_, cache, out); });
   }

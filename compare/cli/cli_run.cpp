@@ -7,6 +7,7 @@
 //   capsule run --case runs/reference/case.toml --out runs/again
 //   capsule run --resume runs/ref3d
 
+#include <signal.h>
 #include <unistd.h>
 
 #include <cmath>
@@ -141,7 +142,7 @@ class RunCommand final : public Subcommand {
     if (app->count("--out") > 0 && raw_.out.empty())
       return input_error("run", "--out: an empty name is not allowed; allowed: a folder name");
     const fs::path out = s.out.empty() ? default_out("run", s) : fs::path(s.out);
-    if (const std::string e = out_problem(out); !e.empty()) return input_error("run", e);
+    if (const std::string e = out_problem(out, &kRunFolder); !e.empty()) return input_error("run", e);
     if (const std::string e = folder_problem(out, from != nullptr); !e.empty())
       return input_error("run", e);
     std::optional<common::RunFolderLock> lock = common::RunFolderLock::acquire(out);
@@ -195,6 +196,16 @@ class RunCommand final : public Subcommand {
     common::RunResult r = s.model == common::ModelKind::ThreeD ? threed::run(s, control, from)
                                                                : axisym::run(s, control, from);
     r.model_reason = reason;
+    if (r.interrupted_by) {
+      std::fprintf(stderr,
+                   "capsule run: interrupted by %s at t = %.4g; nothing written but the live "
+                   "files%s\n",
+                   r.interrupted_by == SIGINT ? "SIGINT" : "SIGTERM", r.time,
+                   fs::exists(out / "checkpoint.h5")
+                       ? (", and the checkpoint: capsule run --resume " + out.string()).c_str()
+                       : " (no checkpoint yet)");
+      return 128 + r.interrupted_by;
+    }
     common::write_run(r, out);
     // The run is complete: its checkpoint would only let a user redo the end of it. A stalled
     // run keeps it: the last state before the stall, to resume from with other settings.

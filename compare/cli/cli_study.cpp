@@ -50,13 +50,14 @@ class StudyCommand final : public Subcommand {
       return input_error(
           "study", "--cache: " + cache_ + " is not allowed; allowed: only with work-precision");
     std::filesystem::path out;
-    if (const std::string e = choose_out(*app, out_, default_out("study-" + name_), out);
+    if (const std::string e = choose_out(*app, out_, default_out("study-" + name_), out,
+                                              study_kind(name_));
         !e.empty())
       return input_error("study", e);
     if (name_ == "work-precision") {
       const std::filesystem::path cache =
           cache_.empty() ? out / "runs" : std::filesystem::path(cache_);
-      if (const std::string e = out_problem(cache); !e.empty())
+      if (const std::string e = out_problem(cache, &kWorkPrecisionCache); !e.empty())
         return input_error("study", "--cache" + e.substr(e.find(':')));
       return exit_status([&] {
         return work_precision_study(program_, {quick_, cached_}, cache, out);

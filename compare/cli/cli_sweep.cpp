@@ -89,7 +89,8 @@ class SweepCommand final : public Subcommand {
       return input_error("sweep",
                          "--jobs: " + jobs_ + " is not allowed; allowed: an integer in 1..64");
     o.jobs = *j;
-    if (const std::string e = out_problem(raw_.out); !e.empty()) return input_error("sweep", e);
+    if (const std::string e = out_problem(raw_.out, &kSweepFolder); !e.empty())
+      return input_error("sweep", e);
     if (!why.empty() && !o.base.quiet)
       std::fprintf(stderr, "sweep: model %s (%s)\n",
                    std::string(common::name(o.base.model)).c_str(), why.c_str());

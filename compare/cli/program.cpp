@@ -6,10 +6,13 @@
 // line on stderr naming the parameter, the value and what is allowed; nothing written),
 // 1 for an internal error.
 
+#include <signal.h>
+
 #include <cstdio>
 #include <filesystem>
 
 #include "common/physics/scene.hpp"
+#include "common/run/interrupt.hpp"
 #include "common/run/version.hpp"
 #include "compare/cli/cli.hpp"
 
@@ -99,9 +102,21 @@ int run_program(int argc, char** argv) {
     if (e.get_exit_code() == 0) return app.exit(e);  // --help
     return input_error(parsed_name(app), parse_problem(app, e));
   }
+  common::install_interrupt_handlers();
   try {
     for (const auto& c : commands)
-      if (c->app->parsed()) return c->execute();
+      if (c->app->parsed()) {
+        const int status = c->execute();
+        // A command stopped by a signal says so once (run says more itself) and exits 128 + it.
+        if (const int sig = common::interrupt_signal(); sig != 0 && status < 128) {
+          std::fprintf(stderr,
+                       "capsule %s: interrupted by %s; finished cases and checkpoints are kept, "
+                       "the same command goes on from them\n",
+                       c->app->get_name().c_str(), sig == SIGINT ? "SIGINT" : "SIGTERM");
+          return 128 + sig;
+        }
+        return status;
+      }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "capsule: internal error: %s\n", e.what());
     return 1;

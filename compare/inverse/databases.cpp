@@ -244,8 +244,9 @@ bool databases_command(const fs::path& square_file, const fs::path& circle_file,
     ci = read_database(circle_file, kColumns);
   } catch (const std::exception& e) {
     throw InputError("compare", std::string("--databases: ") + e.what() +
-                                    " is not allowed; allowed: two database.csv of capsule "
-                                    "sweep, square then circle");
+                                    "; allowed: two database.csv of capsule sweep, square "
+                                    "then circle (each one scene, a row per case, finite "
+                                    "values)");
   }
   if (sq.pore != "square" || ci.pore != "circle")
     throw InputError("compare", "--databases: pores " + sq.pore + "," + ci.pore +

@@ -10,6 +10,8 @@ using std::isnan;
 #include <sstream>
 #include <stdexcept>
 
+#include "common/physics/scene.hpp"
+
 namespace capsule::compare {
 
 namespace fs = std::filesystem;
@@ -21,16 +23,30 @@ std::vector<std::string> split_csv_line(const std::string& line) {
   return f;
 }
 
+namespace {
+
+// The scene columns every charted row must share: a database interpolates one scene in
+// (a/ell, Ca), and rows of another pore, model, membrane, law or mesh level would be mixed in.
+const char* const kSceneColumns[] = {"pore", "model", "membrane", "law", "skalak_c", "mesh_level"};
+
+// Metrics that are positive by their nature (a length, a speed, a size).
+bool positive_metric(const std::string& c) {
+  return c == "length" || c == "axial_length" || c == "apparent_size_ratio" || c == "velocity";
+}
+
+}  // namespace
+
 Database read_database(const fs::path& file, const std::vector<std::string>& columns) {
+  std::error_code ec;
+  if (fs::is_directory(file, ec))
+    throw std::runtime_error(file.string() + " is a folder, not a database.csv");
   std::ifstream in(file);
   if (!in) throw std::runtime_error(file.string() + " cannot be read");
   std::string line;
   std::getline(in, line);
   std::map<std::string, std::size_t> col;
-  {
-    const std::vector<std::string> names = split_csv_line(line);
-    for (std::size_t k = 0; k < names.size(); ++k) col[names[k]] = k;
-  }
+  const std::vector<std::string> names = split_csv_line(line);
+  for (std::size_t k = 0; k < names.size(); ++k) col[names[k]] = k;
   const std::string charted = col.count("stationary") ? "stationary" : "steady";
   std::vector<std::string> needed = {"size_ratio", "ca", charted};
   needed.insert(needed.end(), columns.begin(), columns.end());
@@ -40,25 +56,62 @@ Database read_database(const fs::path& file, const std::vector<std::string>& col
                                " (a database.csv of capsule sweep)");
   Database db;
   std::map<double, DatabaseSeries> by_a;
-  while (std::getline(in, line)) {
-    std::vector<std::string> f = split_csv_line(line);
-    f.resize(col.size());
-    auto num = [&](const std::string& c) {
-      const std::string& s = f[col.at(c)];
-      return s.empty() ? NAN : std::stod(s);
+  std::map<std::pair<double, double>, int> seen;  // (a/ell, Ca) -> line
+  std::map<std::string, std::pair<std::string, int>> scene;  // column -> (value, line)
+  for (int number = 2; std::getline(in, line); ++number) {
+    if (line.empty()) continue;
+    const std::string at = file.string() + " line " + std::to_string(number) + ": ";
+    const std::vector<std::string> f = split_csv_line(line);
+    // getline drops a trailing empty field: "a,b," has two fields and means three.
+    const std::size_t fields = f.size() + (line.back() == ',' ? 1 : 0);
+    if (fields != names.size())
+      throw std::runtime_error(at + std::to_string(fields) + " fields where the header has " +
+                               std::to_string(names.size()) + " (a truncated row?)");
+    auto cell = [&](const std::string& c) -> std::string {
+      const std::size_t k = col.at(c);
+      return k < f.size() ? f[k] : std::string();
     };
+    auto num = [&](const std::string& c) {
+      const std::string text = cell(c);
+      if (text.empty()) return double(NAN);
+      const std::optional<double> v = common::parse_double(text);
+      if (!v) throw std::runtime_error(at + "column " + c + ": \"" + text + "\" is not a number");
+      return *v;
+    };
+    // Every row, charted or not, is one case of the grid.
+    if (const auto [it, fresh] = seen.emplace(std::pair{num("size_ratio"), num("ca")}, number);
+        !fresh)
+      throw std::runtime_error(at + "a/ell " + cell("size_ratio") + ", Ca " + cell("ca") +
+                               " again (first at line " + std::to_string(it->second) + ")");
     if (num(charted) != 1.0) continue;
-    if (std::any_of(columns.begin(), columns.end(),
-                    [&](const std::string& c) { return !std::isfinite(num(c)); }))
-      continue;
-    if (by_a.empty())
+    for (const std::string& c : needed)
+      if (!std::isfinite(num(c)))
+        throw std::runtime_error(at + "column " + c + ": " + (cell(c).empty() ? "empty" : cell(c)) +
+                                 " in a charted row (allowed: a finite number)");
+    const double a = num("size_ratio"), ca = num("ca");
+    if (a <= 0.0 || ca <= 0.0)
+      throw std::runtime_error(at + "a/ell " + cell("size_ratio") + ", Ca " + cell("ca") +
+                               " (allowed: both > 0)");
+    for (const std::string& c : columns)
+      if (positive_metric(c) && num(c) <= 0.0)
+        throw std::runtime_error(at + "column " + c + ": " + cell(c) + " (allowed: > 0)");
+    for (const char* c : kSceneColumns) {
+      if (!col.count(c)) continue;
+      const auto [it, fresh] = scene.emplace(c, std::pair{cell(c), number});
+      if (!fresh && it->second.first != cell(c))
+        throw std::runtime_error(at + std::string(c) + " " + cell(c) + ", where line " +
+                                 std::to_string(it->second.second) + " has " + it->second.first +
+                                 " (a database holds one scene)");
+    }
+    if (by_a.empty()) {
       for (auto [name, field] : {std::pair{"pore", &db.pore}, std::pair{"model", &db.model},
                                  std::pair{"membrane", &db.membrane}})
-        if (col.count(name)) *field = f[col.at(name)];
-    if (by_a.empty() && col.count("mesh_level")) db.mesh_level = int(num("mesh_level"));
-    DatabaseSeries& s = by_a[num("size_ratio")];
-    s.a = num("size_ratio");
-    s.ca.push_back(num("ca"));
+        if (col.count(name)) *field = cell(name);
+      if (col.count("mesh_level")) db.mesh_level = int(num("mesh_level"));
+    }
+    DatabaseSeries& s = by_a[a];
+    s.a = a;
+    s.ca.push_back(ca);
     for (const std::string& c : columns) s.value[c].push_back(num(c));
   }
   for (auto& [a, s] : by_a) {

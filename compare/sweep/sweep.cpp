@@ -27,6 +27,7 @@
 #include <optional>
 #include <sstream>
 
+#include "common/run/interrupt.hpp"
 #include "common/run/version.hpp"
 #include "compare/cases/case_file.hpp"
 #include "compare/cases/case_runs.hpp"
@@ -127,10 +128,11 @@ bool above_ca_max(const RowLimits& limits, const Case& c) {
 }
 
 CaseState case_state(const RowLimits& limits, const Case& c) {
-  if (fs::exists(c.dir / "summary.json")) return CaseState::Finished;
-  if (live_in_slurm(c.dir)) return CaseState::Live;
+  if (has_summary(c.dir)) return CaseState::Finished;
+  if (live_in_slurm(c.dir) || case_running(c.dir)) return CaseState::Live;
   if (above_ca_max(limits, c)) return CaseState::AboveCaMax;
-  if (fs::exists(c.dir / "run.log")) return CaseState::Failed;
+  // A summary.json that does not parse (cut short) counts as an interrupted run: it runs again.
+  if (fs::exists(c.dir / "run.log") || fs::exists(c.dir / "summary.json")) return CaseState::Failed;
   return CaseState::NotRun;
 }
 
@@ -430,8 +432,12 @@ bool sweep_command(const std::string& program, const SweepOptions& o, const fs::
         return run_case(program, {case_scene(base, c.ratio, c.ca), c.dir, label}, base.quiet);
       });
     }
+    // A signal stops the cases (their process groups get SIGTERM) and no new one starts;
+    // the sweep itself survives it to say so (compare/cli/program.cpp) and exit 130 or 143.
+    const common::InterruptPolling polling;
     const std::vector<bool> ok = run_jobs(jobs, o.jobs);
     failures = int(std::count(ok.begin(), ok.end(), false));
+    if (common::interrupt_signal()) return false;
   }
   report(base, out, o.ratios, o.cas, cases);
   return failures == 0;
