@@ -220,6 +220,10 @@ std::optional<ValidationError> validate(const Scene& s) {
   if (s.steady_solve && s.scene != SceneKind::Pore)
     return E{"--scene", std::string(name(s.scene)),
              "pore (--steady solves the pore scene; the others are time-stepped)"};
+  // --steady verifies its solution by a time-stepped window (1 time unit) and three samples.
+  if (s.steady_solve && s.t_end < 1.3)
+    return E{"--t-end", format_value(s.t_end),
+             "a number in [1.3, 10000] with --steady (its verification run takes 1.3 ell / V)"};
   if (s.steady_solve && s.dt > 0.0)
     return E{"--dt", format_value(s.dt), "0 (--steady verifies its solution by adaptive BDF)"};
   return std::nullopt;

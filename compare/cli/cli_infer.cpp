@@ -156,7 +156,19 @@ class InferCommand final : public Subcommand {
       r.value = in.velocity.value / in.mean_velocity.value;
       r.error = r.value * std::hypot(in.velocity.error / in.velocity.value,
                                      in.mean_velocity.error / in.mean_velocity.value);
+      // The derived ratio obeys --velocity-ratio's own range (a capsule in a pore moves at
+      // less than three times the mean flow).
+      const Quantity& ratio = q_[kVelocityRatio];
+      if (!(r.value > ratio.lo && r.value < ratio.hi))
+        return fail("--velocity / --mean-velocity: " + exact_number(r.value) +
+                    " is not allowed; allowed: a ratio v_O / V in (" + exact_number(ratio.lo) +
+                    ", " + exact_number(ratio.hi) + "), as --velocity-ratio");
     }
+    if (in.metric[kAxialLength].given() &&
+        in.metric[kAxialLength].value > in.metric[kLength].value)
+      return fail("--axial-length: " + q_[kAxialLength].value +
+                  " is not allowed; allowed: at most --length (" + q_[kLength].value +
+                  "): L_a is measured on the axis, within L");
     return 0;
   }
 
@@ -180,7 +192,8 @@ class InferCommand final : public Subcommand {
                        {"axial_length", r.fitted[kAxialLength]},
                        {"velocity_ratio", r.fitted[kVelocityRatio]}};
       }
-      std::printf("%s\n", j.dump(2).c_str());
+      // A path that is not UTF-8 (a byte-named file) is printed with U+FFFD, not dropped.
+      std::printf("%s\n", j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace).c_str());
       return;
     }
     std::printf("model: %s (%d evaluations)\n", r.model.c_str(), r.evaluations);

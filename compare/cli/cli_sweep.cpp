@@ -25,7 +25,13 @@ class SweepCommand final : public Subcommand {
     add_scene_options(app, raw_,
                       {"model", "pore", "ca", "law", "skalak_c", "membrane", "mesh", "t_end",
                        "threads", "steady_criterion", "steady_tol", "wall_mesh", "steady_solve"});
-    app->add_option("--size-ratios", ratios_, "a/ell list, each in (0, 1.5]")->type_name("LIST");
+    // In a sweep --ca is the grid's list, required: no single default to show.
+    app->get_option("--ca")
+        ->description("Ca list, each in (0, 10] (required)")
+        ->default_str("")
+        ->type_name("LIST");
+    app->add_option("--size-ratios", ratios_, "a/ell list, each in (0, 1.5] (required)")
+        ->type_name("LIST");
     app->add_option("--jobs", jobs_, "cases run at once on this machine, 1..64")
         ->capture_default_str()
         ->type_name("INTEGER");

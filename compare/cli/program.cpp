@@ -69,6 +69,13 @@ std::string parse_problem(CLI::App& app, const CLI::ParseError& e) {
             return "--" + o->get_lnames().front() + ": " + r +
                    " is not allowed; allowed: an integer";
   }
+  if (dynamic_cast<const CLI::ArgumentMismatch*>(&e)) {
+    // "At Most 1 required but received 2": an option given twice.
+    for (const CLI::Option* o : sub->get_options())
+      if (o->get_expected_max() == 1 && o->count() > 1)
+        return o->get_name() + ": given " + std::to_string(o->count()) +
+               " times is not allowed; allowed: once";
+  }
   return e.what();
 }
 

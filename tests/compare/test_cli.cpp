@@ -164,7 +164,13 @@ TEST(Cli, InferRefusesBadInput) {
            "infer" + m +
                " --velocity 0.0066 --viscosity 1 --mean-velocity 0.005 --velocity-ratio 1.3",
            "infer" + m + " --viscosity 1 --mean-velocity 0.005", "infer --pore square --mesh 2" + m,
-           "infer --pore circle --mesh 0" + m, "infer --database /nonexistent/database.csv" + m}) {
+           "infer --pore circle --mesh 0" + m, "infer --database /nonexistent/database.csv" + m,
+           // Issue 29: a derived v_O / V of 1e302 was dropped and answered G_s = 0 with exit 0;
+           // a repeated option gave CLI11's "At Most 1 required but received 2"; L_a > L gave
+           // ill_posed with the advice to measure L_a.
+           "infer --length 2.5 --apparent-size 1.05 --velocity 99 --viscosity 1 "
+           "--mean-velocity 1e-300",
+           "infer --length 2 --length 3 --apparent-size 1", "infer" + m + " --axial-length 1.8"}) {
     const Result r = capsule(args);
     EXPECT_EQ(r.status, 2) << args << ": " << r.err;
     EXPECT_EQ(lines(r.err), 1) << args << ": " << r.err;

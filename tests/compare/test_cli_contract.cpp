@@ -109,6 +109,11 @@ INSTANTIATE_TEST_SUITE_P(
         Refusal{"compare --bogus", "capsule compare: option: --bogus", "--size-ratios"},
         Refusal{"bogus", "capsule: subcommand: bogus", "compare"},
         Refusal{"run --quiet --restart-steps abc", "capsule run: --restart-steps", "abc"},
+        // Issue 29: a folder as --case ran the default case; --steady with a t_end shorter
+        // than its verification run reported "steady at t = 1.1".
+        Refusal{"run --quiet --case /tmp", "capsule run: --case /tmp", "TOML file"},
+        Refusal{"run --quiet --steady --t-end 0.01", "capsule run: --t-end", "[1.3, 10000]"},
+        Refusal{"run --quiet --stall-seconds -1", "capsule run: --stall-seconds", ">= 0"},
         // A value holding a newline still gives one line.
         Refusal{"compare --chart --quiet --ca \"$(printf '0.01\\nx')\"", "capsule compare: --ca",
                 "\\n"},
