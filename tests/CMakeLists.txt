@@ -114,6 +114,14 @@ add_test(NAME SweepSlurm.SameDatabaseAsLocalJobsAndRerunsOnlyMissing
 set_tests_properties(SweepSlurm.SameDatabaseAsLocalJobsAndRerunsOnlyMissing PROPERTIES
   LABELS "verification;slurm" TIMEOUT 900 ENVIRONMENT ${test_environment})
 
+# Malformed input thrown at every command (compare/fuzz_cli.sh, issue 29): each refused with
+# exit 2 and one line, nothing outside its scratch folder changed.
+add_test(NAME Fuzz.MalformedInputIsRefusedAndChangesNothing
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/compare/fuzz_cli.sh $<TARGET_FILE:capsule>
+    ${PROJECT_SOURCE_DIR})
+set_tests_properties(Fuzz.MalformedInputIsRefusedAndChangesNothing PROPERTIES
+  LABELS verification TIMEOUT 120 ENVIRONMENT ${test_environment})
+
 # Every test file is registered above: one left out would never run.
 file(GLOB_RECURSE present RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} test_*.cpp verify_*.cpp study_*.cpp)
 get_property(registered GLOBAL PROPERTY capsule_test_files)

@@ -109,6 +109,16 @@ int run_program(int argc, char** argv) {
     if (e.get_exit_code() == 0) return app.exit(e);  // --help
     return input_error(parsed_name(app), parse_problem(app, e));
   }
+  // CLI11 turns an empty value of a number option into 0 (a default): refused instead.
+  if (CLI::App* sub = parsed_sub(app))
+    for (const CLI::Option* o : sub->get_options()) {
+      const std::string type = o->get_type_name();
+      if (o->count() == 0 || (type != "INTEGER" && type != "NUMBER" && type != "SECONDS")) continue;
+      for (const std::string& r : o->results())
+        if (r.empty())
+          return input_error(sub->get_name(), o->get_name() + ": \"\" is not allowed; allowed: " +
+                                                  (type == "INTEGER" ? "an integer" : "a number"));
+    }
   common::install_interrupt_handlers();
   try {
     for (const auto& c : commands)
