@@ -10,7 +10,7 @@ set output 'work_precision.png.part'
 # A line per model and membrane through its mesh levels, each point labelled by its level.
 # capsule fills in the plot clauses L1 ... PROFILE2, each between at signs.
 set datafile separator ','
-set multiplot layout 2,4 title 'Work-precision: error against the finest run of each model (axisym level 5, 3D level 4) against its cost'
+set multiplot layout 2,4 title 'Work-precision: error against the finest run of the same model and membrane (axisym level 5, 3D level 4 where it ran) against cost'
 set grid
 set logscale xy
 set format x '10^{%L}'
@@ -45,7 +45,7 @@ set output 'work_precision.pdf.part'
 # A line per model and membrane through its mesh levels, each point labelled by its level.
 # capsule fills in the plot clauses L1 ... PROFILE2, each between at signs.
 set datafile separator ','
-set multiplot layout 2,4 title 'Work-precision: error against the finest run of each model (axisym level 5, 3D level 4) against its cost'
+set multiplot layout 2,4 title 'Work-precision: error against the finest run of the same model and membrane (axisym level 5, 3D level 4 where it ran) against cost'
 set grid
 set logscale xy
 set format x '10^{%L}'
