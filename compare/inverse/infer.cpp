@@ -1,5 +1,7 @@
 #include "compare/inverse/infer.hpp"
 
+#include <chrono>
+
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
@@ -117,13 +119,16 @@ std::vector<std::array<double, 2>> DatabaseModel::search_points() const {
   return p;
 }
 
-AxisymModel::AxisymModel(const common::Scene& base, std::shared_ptr<DatabaseModel> start)
-    : base_(base), start_(std::move(start)) {}
+AxisymModel::AxisymModel(const common::Scene& base, std::shared_ptr<DatabaseModel> start,
+                         int max_solves)
+    : base_(base), start_(std::move(start)), max_solves_(max_solves) {}
 
 std::optional<MetricVector> AxisymModel::at(double a, double ca) {
   for (const auto& [key, value] : cache_)
     if (key[0] == a && key[1] == ca) return value;
+  if (!exhausted().empty()) return std::nullopt;
   ++evaluations_;
+  const auto start = std::chrono::steady_clock::now();
   common::Scene s = base_;
   s.size_ratio = a, s.ca = ca;
   s.steady_solve = true, s.quiet = true;
@@ -134,8 +139,19 @@ std::optional<MetricVector> AxisymModel::at(double a, double ca) {
       m = MetricVector{r.metrics.length, r.metrics.apparent_size_ratio, r.metrics.axial_length,
                        r.velocity};
   }
+  seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   cache_.push_back({{a, ca}, m});
   return m;
+}
+
+std::string AxisymModel::exhausted() const {
+  if (evaluations_ < max_solves_ && seconds_ < kMaxSeconds) return {};
+  char why[200];
+  std::snprintf(why, sizeof why,
+                "the direct fit stopped at its budget (%d steady solves in %.0f s; at most %d "
+                "or %.0f s) without an answer",
+                evaluations_, seconds_, max_solves_, kMaxSeconds);
+  return why;
 }
 
 std::array<double, 4> AxisymModel::domain() const {
@@ -320,6 +336,12 @@ InferResult infer(ForwardModel& model, const InferInput& in) {
     return res;
   }
   std::optional<Eigen::VectorXd> r0 = fit.residual(a, ca, model);
+  if (const std::string why = model.exhausted(); !r0 && !why.empty()) {
+    res.status = "no_solution";
+    res.message = why;
+    res.evaluations = model.evaluations();
+    return res;
+  }
   if (!r0) {
     res.status = "no_solution";
     res.message = model.name() + " gives no steady shape at the start of the search";
@@ -327,6 +349,12 @@ InferResult infer(ForwardModel& model, const InferInput& in) {
   }
   Eigen::VectorXd r = *r0;
   fit.levenberg_marquardt(a, ca, r);
+  if (const std::string why = model.exhausted(); !why.empty()) {
+    res.status = "no_solution";
+    res.message = why;
+    res.evaluations = model.evaluations();
+    return res;
+  }
   res.a = a, res.ca = ca, res.misfit = rms(r);
   if (const auto f = model.at(a, ca)) res.fitted = *f;
   res.velocity_ratio = res.fitted[kVelocityRatio];

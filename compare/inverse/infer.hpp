@@ -46,6 +46,8 @@ class ForwardModel {
   /// The model the first search evaluates (a database standing in for a solved model).
   virtual ForwardModel& search_model() { return *this; }
   virtual int evaluations() const = 0;
+  /// Why the model stopped answering (its budget of solves ran out), or empty.
+  virtual std::string exhausted() const { return {}; }
 };
 
 /// A sweep's database.csv (steady rows only) interpolated by monotone cubics (PCHIP) in Ca
@@ -84,7 +86,8 @@ class DatabaseModel final : public ForwardModel {
 /// cached. Starts its search from `start` (a database of the same pore) when given.
 class AxisymModel final : public ForwardModel {
  public:
-  AxisymModel(const common::Scene& base, std::shared_ptr<DatabaseModel> start);
+  AxisymModel(const common::Scene& base, std::shared_ptr<DatabaseModel> start,
+              int max_solves = kMaxSolves);
   std::optional<MetricVector> at(double a, double ca) override;
   MetricVector model_error(double, double) const override { return {}; }
   std::array<double, 4> domain() const override;
@@ -94,12 +97,19 @@ class AxisymModel final : public ForwardModel {
     return start_ ? static_cast<ForwardModel&>(*start_) : *this;
   }
   int evaluations() const override { return evaluations_; }
+  std::string exhausted() const override;
+  /// The direct fit's budget: steady solves, and wall seconds over them all. A fit far from
+  /// the model's shapes (a_app 1.4 at level 1) ran for minutes without an answer.
+  static constexpr int kMaxSolves = 200;
+  static constexpr double kMaxSeconds = 900.0;
 
  private:
   common::Scene base_;
   std::shared_ptr<DatabaseModel> start_;
   std::vector<std::pair<std::array<double, 2>, std::optional<MetricVector>>> cache_;
+  int max_solves_;
   int evaluations_ = 0;
+  double seconds_ = 0.0;  // in the solves
 };
 
 struct Measured {

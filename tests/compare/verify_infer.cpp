@@ -54,3 +54,16 @@ TEST(InferCircle, RunOffTheGridComesBackInsideTheInterval) {
   EXPECT_NEAR(direct.ca, ca, 0.01 * ca);
   EXPECT_LT(direct.evaluations, 60);
 }
+
+// Issue 29: `infer --pore circle --mesh 1 --length 2.5 --apparent-size 1.4` ran for minutes
+// with no output. The direct fit has a budget of solves: spent, the answer is no_solution
+// and says so (here a budget of 5, where the fit of a level-2 run to itself takes more).
+TEST(InferCircle, TheDirectFitEndsAtItsBudgetWithNoSolution) {
+  common::Scene base;
+  base.mesh = 2;
+  AxisymModel solved(base, std::make_shared<DatabaseModel>(kDatabase), 5);
+  const InferResult r = infer(solved, measured_run(0.97, 0.045, 2));
+  EXPECT_EQ(r.status, "no_solution");
+  EXPECT_NE(r.message.find("budget"), std::string::npos) << r.message;
+  EXPECT_LE(r.evaluations, 5);
+}
