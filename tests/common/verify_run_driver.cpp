@@ -27,10 +27,7 @@ nlohmann::json summary(const fs::path& dir) {
 }
 
 fs::path scratch(const std::string& name) {
-  const fs::path p =
-      fs::temp_directory_path() / ("capsule_driver_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(p);
-  return p;
+  return capsule::testing::scratch_path("capsule_driver", name);
 }
 
 int lines(const std::string& s) {

@@ -30,10 +30,7 @@ using capsule::testing::slurp;
 namespace {
 
 fs::path scratch(const std::string& name) {
-  const fs::path p =
-      fs::temp_directory_path() / ("capsule_folder_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(p);
-  return p;
+  return capsule::testing::scratch_path("capsule_folder", name);
 }
 
 struct Result {

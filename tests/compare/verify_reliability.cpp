@@ -29,9 +29,7 @@ using capsule::testing::slurp;
 namespace {
 
 fs::path scratch(const std::string& name) {
-  const fs::path p = fs::temp_directory_path() /
-                     ("capsule_reliability_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(p);
+  const fs::path p = capsule::testing::scratch_path("capsule_reliability", name);
   fs::create_directories(p);
   return p;
 }

@@ -3,6 +3,7 @@
 // by column name (the program's tables and the reference tables of data/).
 
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -27,6 +28,15 @@ inline int faulty_status(const std::string& fault, const std::string& args) {
   const std::string cmd =
       std::string(CAPSULE_FAULTY_BINARY) + " " + fault + " " + args + " >/dev/null 2>&1";
   return WEXITSTATUS(std::system(cmd.c_str()));
+}
+
+/// A fresh path under the temporary folder, unique to this test process: TMP/<prefix>_<name>_<pid>
+/// (removed first if a crashed run left it).
+inline std::filesystem::path scratch_path(const std::string& prefix, const std::string& name) {
+  const std::filesystem::path p = std::filesystem::temp_directory_path() /
+                                  (prefix + "_" + name + "_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(p);
+  return p;
 }
 
 inline std::string slurp(const std::filesystem::path& p) {
