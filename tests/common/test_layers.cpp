@@ -10,6 +10,8 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <regex>
+#include <sstream>
 #include <string>
 
 #include "tests/support/support.hpp"
@@ -106,4 +108,27 @@ TEST(Comments, APlantedDateHashOrMachineFails) {
     EXPECT_NE(c.output.find("common/physics/scene.cpp"), std::string::npos) << c.output;
     fs::remove_all(tree);
   }
+}
+
+// README.md is a user's document (issue 28): at most 400 lines, none over 200 characters, no
+// date and no commit hash (history goes to CHANGELOG.md and git). The patterns are checked on
+// planted lines too, so that the test cannot pass whatever the file holds.
+TEST(Readme, IsShortWithNoLongLineDateOrHash) {
+  const std::regex date(R"(\b(19|20)[0-9]{2}-[01][0-9]-[0-3][0-9]\b)");
+  const std::regex hash(R"(\b(?=[0-9a-f]*[0-9])(?=[0-9a-f]*[a-f])[0-9a-f]{7,40}\b)");
+  const std::string planted_date = std::string("on 2026") + "-12-21", planted_hash = "commit " +
+                                   std::string("1835") + "710abc";
+  EXPECT_TRUE(std::regex_search(planted_date, date));
+  EXPECT_TRUE(std::regex_search(planted_hash, hash));
+  EXPECT_FALSE(std::regex_search(std::string("level 4 in 1e-4 and 0.9"), hash));
+  std::istringstream in(slurp(kSource / "README.md"));
+  int n = 0;
+  for (std::string line; std::getline(in, line);) {
+    ++n;
+    EXPECT_LE(line.size(), 200u) << "README.md line " << n;
+    EXPECT_FALSE(std::regex_search(line, date)) << "README.md line " << n << ": " << line;
+    EXPECT_FALSE(std::regex_search(line, hash)) << "README.md line " << n << ": " << line;
+  }
+  EXPECT_GT(n, 50);
+  EXPECT_LE(n, 400);
 }
