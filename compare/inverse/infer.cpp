@@ -320,6 +320,28 @@ void velocity_and_modulus(ForwardModel& model, const InferInput& in, const std::
 
 }  // namespace
 
+namespace {
+
+// (J^T J)^-1 of the weighted residuals' Jacobian J, infinite where J is missing or singular;
+// smin: J's smallest singular value (0 without J).
+Eigen::Matrix2d covariance(const Eigen::MatrixXd& J, bool have_j, double& smin) {
+  smin = have_j ? Eigen::JacobiSVD<Eigen::MatrixXd>(J).singularValues().minCoeff() : 0.0;
+  if (!have_j || smin <= 0) return Eigen::Matrix2d::Constant(INFINITY);
+  return (J.transpose() * J).inverse();
+}
+
+// A model whose budget of solves ran out gives no answer: no_solution, and why.
+bool budget_spent(const ForwardModel& model, InferResult& res) {
+  const std::string why = model.exhausted();
+  if (why.empty()) return false;
+  res.status = "no_solution";
+  res.message = why;
+  res.evaluations = model.evaluations();
+  return true;
+}
+
+}  // namespace
+
 InferResult infer(ForwardModel& model, const InferInput& in) {
   InferResult res;
   res.model = model.name();
@@ -336,12 +358,7 @@ InferResult infer(ForwardModel& model, const InferInput& in) {
     return res;
   }
   std::optional<Eigen::VectorXd> r0 = fit.residual(a, ca, model);
-  if (const std::string why = model.exhausted(); !r0 && !why.empty()) {
-    res.status = "no_solution";
-    res.message = why;
-    res.evaluations = model.evaluations();
-    return res;
-  }
+  if (!r0 && budget_spent(model, res)) return res;
   if (!r0) {
     res.status = "no_solution";
     res.message = model.name() + " gives no steady shape at the start of the search";
@@ -349,12 +366,7 @@ InferResult infer(ForwardModel& model, const InferInput& in) {
   }
   Eigen::VectorXd r = *r0;
   fit.levenberg_marquardt(a, ca, r);
-  if (const std::string why = model.exhausted(); !why.empty()) {
-    res.status = "no_solution";
-    res.message = why;
-    res.evaluations = model.evaluations();
-    return res;
-  }
+  if (budget_spent(model, res)) return res;
   res.a = a, res.ca = ca, res.misfit = rms(r);
   if (const auto f = model.at(a, ca)) res.fitted = *f;
   res.velocity_ratio = res.fitted[kVelocityRatio];
@@ -363,10 +375,8 @@ InferResult infer(ForwardModel& model, const InferInput& in) {
   // Uncertainty: C = (J^T J)^-1 of the weighted residuals, in (a, ln Ca).
   Eigen::MatrixXd J;
   const bool have_j = fit.jacobian(a, ca, J);
-  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(J);
-  const double smin = have_j ? svd.singularValues().minCoeff() : 0.0;
-  Eigen::Matrix2d C = Eigen::Matrix2d::Constant(INFINITY);
-  if (have_j && smin > 0) C = (J.transpose() * J).inverse();
+  double smin = 0.0;
+  const Eigen::Matrix2d C = covariance(J, have_j, smin);
   res.a_error = std::sqrt(C(0, 0));
   res.ca_error = ca * std::sqrt(C(1, 1));
   const bool on_edge =

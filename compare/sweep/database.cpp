@@ -36,6 +36,74 @@ bool positive_metric(const std::string& c) {
 
 }  // namespace
 
+namespace {
+
+using Columns = std::map<std::string, std::size_t>;
+
+// One data line of a database.csv, its cells by column name; `at` ("FILE line N: ") opens
+// every refusal.
+struct Row {
+  const Columns& col;
+  std::vector<std::string> f;
+  std::string at;
+  int number;
+
+  std::string cell(const std::string& c) const {
+    const std::size_t k = col.at(c);
+    return k < f.size() ? f[k] : std::string();
+  }
+  double num(const std::string& c) const {
+    const std::string text = cell(c);
+    if (text.empty()) return double(NAN);
+    const std::optional<double> v = common::parse_double(text);
+    if (!v) throw std::runtime_error(at + "column " + c + ": \"" + text + "\" is not a number");
+    return *v;
+  }
+};
+
+// A charted row must give finite values, a positive (a/ell, Ca), positive lengths and speeds.
+void check_charted(const Row& r, const std::vector<std::string>& needed,
+                   const std::vector<std::string>& columns) {
+  for (const std::string& c : needed)
+    if (!std::isfinite(r.num(c)))
+      throw std::runtime_error(r.at + "column " + c + ": " +
+                               (r.cell(c).empty() ? "empty" : r.cell(c)) +
+                               " in a charted row (allowed: a finite number)");
+  if (r.num("size_ratio") <= 0.0 || r.num("ca") <= 0.0)
+    throw std::runtime_error(r.at + "a/ell " + r.cell("size_ratio") + ", Ca " + r.cell("ca") +
+                             " (allowed: both > 0)");
+  for (const std::string& c : columns)
+    if (positive_metric(c) && r.num(c) <= 0.0)
+      throw std::runtime_error(r.at + "column " + c + ": " + r.cell(c) + " (allowed: > 0)");
+}
+
+// The scene columns of a charted row against those of the first one (column -> value, line).
+void check_scene(const Row& r, std::map<std::string, std::pair<std::string, int>>& scene) {
+  for (const char* c : kSceneColumns) {
+    if (!r.col.count(c)) continue;
+    const auto [it, fresh] = scene.emplace(c, std::pair{r.cell(c), r.number});
+    if (!fresh && it->second.first != r.cell(c))
+      throw std::runtime_error(r.at + std::string(c) + " " + r.cell(c) + ", where line " +
+                               std::to_string(it->second.second) + " has " + it->second.first +
+                               " (a database holds one scene)");
+  }
+}
+
+// database.csv is sorted by Ca within a/ell (sweep.cpp); sorted anyway for other files.
+DatabaseSeries sorted_by_ca(const DatabaseSeries& s, const std::vector<std::string>& columns) {
+  std::vector<std::size_t> order(s.ca.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [&](auto i, auto j) { return s.ca[i] < s.ca[j]; });
+  DatabaseSeries sorted{s.a, {}, {}};
+  for (std::size_t i : order) {
+    sorted.ca.push_back(s.ca[i]);
+    for (const std::string& c : columns) sorted.value[c].push_back(s.value.at(c)[i]);
+  }
+  return sorted;
+}
+
+}  // namespace
+
 Database read_database(const fs::path& file, const std::vector<std::string>& columns) {
   std::error_code ec;
   if (fs::is_directory(file, ec))
@@ -44,7 +112,7 @@ Database read_database(const fs::path& file, const std::vector<std::string>& col
   if (!in) throw std::runtime_error(file.string() + " cannot be read");
   std::string line;
   std::getline(in, line);
-  std::map<std::string, std::size_t> col;
+  Columns col;
   const std::vector<std::string> names = split_csv_line(line);
   for (std::size_t k = 0; k < names.size(); ++k) col[names[k]] = k;
   const std::string charted = col.count("stationary") ? "stationary" : "steady";
@@ -56,76 +124,37 @@ Database read_database(const fs::path& file, const std::vector<std::string>& col
                                " (a database.csv of capsule sweep)");
   Database db;
   std::map<double, DatabaseSeries> by_a;
-  std::map<std::pair<double, double>, int> seen;  // (a/ell, Ca) -> line
+  std::map<std::pair<double, double>, int> seen;             // (a/ell, Ca) -> line
   std::map<std::string, std::pair<std::string, int>> scene;  // column -> (value, line)
   for (int number = 2; std::getline(in, line); ++number) {
     if (line.empty()) continue;
-    const std::string at = file.string() + " line " + std::to_string(number) + ": ";
-    const std::vector<std::string> f = split_csv_line(line);
+    const Row r{col, split_csv_line(line), file.string() + " line " + std::to_string(number) + ": ",
+                number};
     // getline drops a trailing empty field: "a,b," has two fields and means three.
-    const std::size_t fields = f.size() + (line.back() == ',' ? 1 : 0);
+    const std::size_t fields = r.f.size() + (line.back() == ',' ? 1 : 0);
     if (fields != names.size())
-      throw std::runtime_error(at + std::to_string(fields) + " fields where the header has " +
+      throw std::runtime_error(r.at + std::to_string(fields) + " fields where the header has " +
                                std::to_string(names.size()) + " (a truncated row?)");
-    auto cell = [&](const std::string& c) -> std::string {
-      const std::size_t k = col.at(c);
-      return k < f.size() ? f[k] : std::string();
-    };
-    auto num = [&](const std::string& c) {
-      const std::string text = cell(c);
-      if (text.empty()) return double(NAN);
-      const std::optional<double> v = common::parse_double(text);
-      if (!v) throw std::runtime_error(at + "column " + c + ": \"" + text + "\" is not a number");
-      return *v;
-    };
     // Every row, charted or not, is one case of the grid.
-    if (const auto [it, fresh] = seen.emplace(std::pair{num("size_ratio"), num("ca")}, number);
-        !fresh)
-      throw std::runtime_error(at + "a/ell " + cell("size_ratio") + ", Ca " + cell("ca") +
+    const double a = r.num("size_ratio"), ca = r.num("ca");
+    if (const auto [it, fresh] = seen.emplace(std::pair{a, ca}, number); !fresh)
+      throw std::runtime_error(r.at + "a/ell " + r.cell("size_ratio") + ", Ca " + r.cell("ca") +
                                " again (first at line " + std::to_string(it->second) + ")");
-    if (num(charted) != 1.0) continue;
-    for (const std::string& c : needed)
-      if (!std::isfinite(num(c)))
-        throw std::runtime_error(at + "column " + c + ": " + (cell(c).empty() ? "empty" : cell(c)) +
-                                 " in a charted row (allowed: a finite number)");
-    const double a = num("size_ratio"), ca = num("ca");
-    if (a <= 0.0 || ca <= 0.0)
-      throw std::runtime_error(at + "a/ell " + cell("size_ratio") + ", Ca " + cell("ca") +
-                               " (allowed: both > 0)");
-    for (const std::string& c : columns)
-      if (positive_metric(c) && num(c) <= 0.0)
-        throw std::runtime_error(at + "column " + c + ": " + cell(c) + " (allowed: > 0)");
-    for (const char* c : kSceneColumns) {
-      if (!col.count(c)) continue;
-      const auto [it, fresh] = scene.emplace(c, std::pair{cell(c), number});
-      if (!fresh && it->second.first != cell(c))
-        throw std::runtime_error(at + std::string(c) + " " + cell(c) + ", where line " +
-                                 std::to_string(it->second.second) + " has " + it->second.first +
-                                 " (a database holds one scene)");
-    }
+    if (r.num(charted) != 1.0) continue;
+    check_charted(r, needed, columns);
+    check_scene(r, scene);
     if (by_a.empty()) {
       for (auto [name, field] : {std::pair{"pore", &db.pore}, std::pair{"model", &db.model},
                                  std::pair{"membrane", &db.membrane}})
-        if (col.count(name)) *field = cell(name);
-      if (col.count("mesh_level")) db.mesh_level = int(num("mesh_level"));
+        if (col.count(name)) *field = r.cell(name);
+      if (col.count("mesh_level")) db.mesh_level = int(r.num("mesh_level"));
     }
     DatabaseSeries& s = by_a[a];
     s.a = a;
     s.ca.push_back(ca);
-    for (const std::string& c : columns) s.value[c].push_back(num(c));
+    for (const std::string& c : columns) s.value[c].push_back(r.num(c));
   }
-  for (auto& [a, s] : by_a) {
-    // database.csv is sorted by Ca within a/ell (sweep.cpp); sort anyway for other files.
-    std::vector<std::size_t> order(s.ca.size());
-    std::iota(order.begin(), order.end(), 0);
-    std::sort(order.begin(), order.end(), [&](auto i, auto j) { return s.ca[i] < s.ca[j]; });
-    DatabaseSeries sorted{s.a, {}, {}};
-    for (std::size_t i : order) {
-      sorted.ca.push_back(s.ca[i]);
-      for (const std::string& c : columns) sorted.value[c].push_back(s.value[c][i]);
-    }
-    db.series.push_back(std::move(sorted));
-  }
+  for (const auto& [a, s] : by_a) db.series.push_back(sorted_by_ca(s, columns));
   return db;
 }
 
