@@ -139,8 +139,9 @@ class ThreeDDynamics final : public common::Dynamics {
     const WallOptions& w = m_.options().wall;
     double gap = INFINITY, z = 0.0;
     for (int i = 0; i < x.rows(); ++i) {
-      const double r = w.shape == PoreShape::Circle ? std::hypot(x(i, 0), x(i, 1))
-                                                    : std::max(std::abs(x(i, 0)), std::abs(x(i, 1)));
+      const double r = w.shape == PoreShape::Circle
+                           ? std::hypot(x(i, 0), x(i, 1))
+                           : std::max(std::abs(x(i, 0)), std::abs(x(i, 1)));
       if (1.0 - r < gap) gap = 1.0 - r, z = x(i, 2);
     }
     char line[240];

@@ -51,8 +51,10 @@ class Watchdog {
       mark_ = t, mark_steps_ = steps, last_ = now;
       return true;
     }
-    if (steps - mark_steps_ >= kCreepSteps) verdict_ = Verdict::Creeping;
-    else if (idle() > span()) verdict_ = Verdict::Idle;
+    if (steps - mark_steps_ >= kCreepSteps)
+      verdict_ = Verdict::Creeping;
+    else if (idle() > span())
+      verdict_ = Verdict::Idle;
     return verdict_ == Verdict::Going;
   }
   /// The driver's own work between advances (samples, checkpoints) is not the integrator's.

@@ -52,10 +52,10 @@ struct Integration {
 
 /// What the integrator did in its current segment: the report of a stall or a failure.
 struct IntegratorStats {
-  double t_reached = 0.0;   // the last accepted step's time
-  double last_step = 0.0;   // its size
-  double next_step = 0.0;   // the step it tries next
-  int order = 0;            // BDF order of the last step
+  double t_reached = 0.0;  // the last accepted step's time
+  double last_step = 0.0;  // its size
+  double next_step = 0.0;  // the step it tries next
+  int order = 0;           // BDF order of the last step
   long steps = 0, error_test_failures = 0, convergence_failures = 0;
 };
 

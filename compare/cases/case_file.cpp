@@ -53,8 +53,10 @@ std::optional<std::string> read_case_file(const std::filesystem::path& file, Raw
   const std::string where = "--case " + file.string() + ": ";
   std::error_code ec;
   if (std::filesystem::is_directory(file, ec))
-    return where + "a folder is not allowed; allowed: a TOML file of `run` options (a run "
-                   "folder's is " + (file / "case.toml").string() + ")";
+    return where +
+           "a folder is not allowed; allowed: a TOML file of `run` options (a run "
+           "folder's is " +
+           (file / "case.toml").string() + ")";
   if (!std::filesystem::is_regular_file(file, ec))
     return where + "no such file is not allowed; allowed: a TOML file of `run` options";
   toml::table table;

@@ -75,10 +75,10 @@ bool run_case(const std::string& program, const CaseRun& c, bool quiet) {
   // One fprintf per line: stdio locks the stream, so lines from parallel cases stay whole.
   if (!quiet)
     std::fprintf(stderr, "%s: %s\n", c.label.c_str(),
-                 a == Attempt::Finished ? read_summary(c.dir).value("outcome", "?").c_str()
-                 : a == Attempt::Busy   ? "left to the process already running it"
+                 a == Attempt::Finished       ? read_summary(c.dir).value("outcome", "?").c_str()
+                 : a == Attempt::Busy         ? "left to the process already running it"
                  : common::interrupt_signal() ? "interrupted"
-                                        : "failed (see run.log)");
+                                              : "failed (see run.log)");
   return a != Attempt::Failed;
 }
 

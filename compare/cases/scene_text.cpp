@@ -183,8 +183,10 @@ std::optional<common::Scene> folder_scene(const fs::path& dir) {
 std::string out_problem(const std::filesystem::path& out, const OutKind* kind) {
   std::error_code ec;
   if (fs::is_symlink(out, ec) && !fs::exists(out, ec))
-    return "--out: " + out.string() + " is not allowed; allowed: a folder (it is a symbolic "
-           "link to " + fs::read_symlink(out, ec).string() + ", which does not exist)";
+    return "--out: " + out.string() +
+           " is not allowed; allowed: a folder (it is a symbolic "
+           "link to " +
+           fs::read_symlink(out, ec).string() + ", which does not exist)";
   const std::string why = common::check_output_dir(out);
   if (!why.empty())
     return "--out: " + out.string() + " is not allowed; allowed: a writable folder (" + why + ")";

@@ -72,7 +72,7 @@ std::string scene_list(const RawScene& raw, const std::string& key, const std::s
 }
 
 OutKind study_kind(const std::string& name) {
-  const std::string table = name == "stability"   ? "stability.csv"
+  const std::string table = name == "stability"     ? "stability.csv"
                             : name == "film"        ? "film.json"
                             : name == "folds"       ? "folds.csv"
                             : name == "convergence" ? "convergence.json"

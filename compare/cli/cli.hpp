@@ -30,9 +30,11 @@ std::string scene_list(const RawScene& raw, const std::string& key, const std::s
                        const std::string& text, const std::string& range,
                        std::vector<double>& values);
 /// The kinds of output folder that more than one command checks (OutKind).
-inline const OutKind kRunFolder{"a run folder", {"case.toml"}, {"input.toml", "run.log", "run.lock"}};
+inline const OutKind kRunFolder{
+    "a run folder", {"case.toml"}, {"input.toml", "run.log", "run.lock"}};
 inline const OutKind kSweepFolder{"a sweep folder", {"sweep.json"}, {}};
-inline const OutKind kWorkPrecisionCache{"a work-precision cache", {"reference", "a0.9_ca0.01"}, {}};
+inline const OutKind kWorkPrecisionCache{
+    "a work-precision cache", {"reference", "a0.9_ca0.01"}, {}};
 /// A study's folder, known by the table the study NAME always writes.
 OutKind study_kind(const std::string& name);
 /// The --out folder of a command: the given one when the option was given (an empty name

@@ -56,7 +56,8 @@ class CamaxCommand final : public Subcommand {
     }
     std::filesystem::path out;
     if (const std::string e = choose_out(*app, s.out, default_out("camax", s), out,
-                                              {"a camax folder", {"camax.json", "probes"}, {}}); !e.empty())
+                                         {"a camax folder", {"camax.json", "probes"}, {}});
+        !e.empty())
       return input_error("camax", e);
     return exit_status([&] { return camax_command(s, o, out); });
   }

@@ -87,7 +87,8 @@ class CompareCommand final : public Subcommand {
     if (const auto err = to_scene(raw_, s)) return input_error("compare", err->message());
     fs::path out;
     if (const std::string e = choose_out(*app, s.out, default_out("compare", s), out,
-                                              {"a compare folder", {"comparison.json"}, {}}); !e.empty())
+                                         {"a compare folder", {"comparison.json"}, {}});
+        !e.empty())
       return input_error("compare", e);
     return exit_status([&] { return compare_command(s, out); });
   }
@@ -126,7 +127,7 @@ class CompareCommand final : public Subcommand {
                          "--tol: " + tol_ + " is not allowed; allowed: a number in (0, 0.5)");
     fs::path out;
     if (const std::string e = choose_out(*app, s.out, default_out("camax-table", s), out,
-                                              {"a Ca_max table folder", {"camax.csv"}, {}});
+                                         {"a Ca_max table folder", {"camax.csv"}, {}});
         !e.empty())
       return input_error("compare", e);
     return exit_status([&] { return camax_table_command(s, rs, ls, *t, out); });
@@ -147,7 +148,8 @@ class CompareCommand final : public Subcommand {
     if (const auto err = to_scene(raw_, s)) return input_error("compare", err->message());
     fs::path out;
     if (const std::string e = choose_out(*app, s.out, default_out("pores", s), out,
-                                              {"a compare --pores folder", {"pores.json"}, {}}); !e.empty())
+                                         {"a compare --pores folder", {"pores.json"}, {}});
+        !e.empty())
       return input_error("compare", e);
     return exit_status([&] { return pores_command(s, out); });
   }
@@ -175,7 +177,8 @@ class CompareCommand final : public Subcommand {
     if (const auto err = to_scene(raw_, s)) return input_error("compare", err->message());
     fs::path out;
     if (const std::string e = choose_out(*app, s.out, default_out("databases", s), out,
-                                              {"a compare --databases folder", {"databases.json"}, {}}); !e.empty())
+                                         {"a compare --databases folder", {"databases.json"}, {}});
+        !e.empty())
       return input_error("compare", e);
     return exit_status([&] { return databases_command(files[0], files[1], s.size_ratio, out); });
   }
@@ -204,7 +207,8 @@ class CompareCommand final : public Subcommand {
                          "--jobs: " + jobs_ + " is not allowed; allowed: an integer in 1..64");
     fs::path out;
     if (const std::string e = choose_out(*app, s.out, default_out("chart", s), out,
-                                              {"a chart folder", {"chart.csv"}, {}}); !e.empty())
+                                         {"a chart folder", {"chart.csv"}, {}});
+        !e.empty())
       return input_error("compare", e);
     return exit_status([&] { return chart_command(program_, s, cas, *j, out); });
   }

@@ -164,8 +164,7 @@ class InferCommand final : public Subcommand {
                     " is not allowed; allowed: a ratio v_O / V in (" + exact_number(ratio.lo) +
                     ", " + exact_number(ratio.hi) + "), as --velocity-ratio");
     }
-    if (in.metric[kAxialLength].given() &&
-        in.metric[kAxialLength].value > in.metric[kLength].value)
+    if (in.metric[kAxialLength].given() && in.metric[kAxialLength].value > in.metric[kLength].value)
       return fail("--axial-length: " + q_[kAxialLength].value +
                   " is not allowed; allowed: at most --length (" + q_[kLength].value +
                   "): L_a is measured on the axis, within L");

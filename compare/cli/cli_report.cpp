@@ -34,8 +34,9 @@ class ReportCommand final : public Subcommand {
 
   int execute() override {
     std::filesystem::path out;
-    if (const std::string e = choose_out(*app, out_, "docs", out,
-                                              {"a records folder", {"validation.md", "performance.md"}, {}}); !e.empty())
+    if (const std::string e = choose_out(
+            *app, out_, "docs", out, {"a records folder", {"validation.md", "performance.md"}, {}});
+        !e.empty())
       return input_error("report", e);
     if (app->count("--cache") > 0 && cache_.empty())
       return input_error("report", "--cache: \"\" is not allowed; allowed: a folder name");

@@ -142,7 +142,8 @@ class RunCommand final : public Subcommand {
     if (app->count("--out") > 0 && raw_.out.empty())
       return input_error("run", "--out: an empty name is not allowed; allowed: a folder name");
     const fs::path out = s.out.empty() ? default_out("run", s) : fs::path(s.out);
-    if (const std::string e = out_problem(out, &kRunFolder); !e.empty()) return input_error("run", e);
+    if (const std::string e = out_problem(out, &kRunFolder); !e.empty())
+      return input_error("run", e);
     if (const std::string e = folder_problem(out, from != nullptr); !e.empty())
       return input_error("run", e);
     std::optional<common::RunFolderLock> lock = common::RunFolderLock::acquire(out);

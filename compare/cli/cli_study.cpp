@@ -50,8 +50,8 @@ class StudyCommand final : public Subcommand {
       return input_error(
           "study", "--cache: " + cache_ + " is not allowed; allowed: only with work-precision");
     std::filesystem::path out;
-    if (const std::string e = choose_out(*app, out_, default_out("study-" + name_), out,
-                                              study_kind(name_));
+    if (const std::string e =
+            choose_out(*app, out_, default_out("study-" + name_), out, study_kind(name_));
         !e.empty())
       return input_error("study", e);
     if (name_ == "work-precision") {

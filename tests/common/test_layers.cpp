@@ -116,8 +116,8 @@ TEST(Comments, APlantedDateHashOrMachineFails) {
 TEST(Readme, IsShortWithNoLongLineDateOrHash) {
   const std::regex date(R"(\b(19|20)[0-9]{2}-[01][0-9]-[0-3][0-9]\b)");
   const std::regex hash(R"(\b(?=[0-9a-f]*[0-9])(?=[0-9a-f]*[a-f])[0-9a-f]{7,40}\b)");
-  const std::string planted_date = std::string("on 2026") + "-12-21", planted_hash = "commit " +
-                                   std::string("1835") + "710abc";
+  const std::string planted_date = std::string("on 2026") + "-12-21",
+                    planted_hash = "commit " + std::string("1835") + "710abc";
   EXPECT_TRUE(std::regex_search(planted_date, date));
   EXPECT_TRUE(std::regex_search(planted_hash, hash));
   EXPECT_FALSE(std::regex_search(std::string("level 4 in 1e-4 and 0.9"), hash));

@@ -33,8 +33,10 @@ nlohmann::json summary(const fs::path& dir) {
 TEST(Stall, ADeliberatelyStalledRunEndsStalledWithinItsSpan) {
   const fs::path out = scratch("seam");
   const auto start = std::chrono::steady_clock::now();
-  ASSERT_EQ(faulty_status("stall=150", "run --quiet --mesh 1 --t-end 30 --restart-steps 20 "
-                                       "--stall-seconds 1 --out " + out.string()),
+  ASSERT_EQ(faulty_status("stall=150",
+                          "run --quiet --mesh 1 --t-end 30 --restart-steps 20 "
+                          "--stall-seconds 1 --out " +
+                              out.string()),
             0);
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -75,7 +77,8 @@ TEST(Stall, AnAxisymmetricNodeOnTheWallEndsTheRunStalledWithTheGap) {
 TEST(Stall, AThreeDNodeOnACoarseWallEndsTheRunStalledWithTheGap) {
   const fs::path out = scratch("threed");
   ASSERT_EQ(capsule_status("run --quiet --model 3d --mesh 1 --size-ratio 1.1 --ca 0.05 "
-                           "--t-end 5 --wall-mesh 0.35 --out " + out.string()),
+                           "--t-end 5 --wall-mesh 0.35 --out " +
+                           out.string()),
             0);
   const nlohmann::json s = summary(out);
   EXPECT_EQ(s["outcome"], "stalled");
@@ -90,7 +93,8 @@ TEST(Stall, AThreeDNodeOnACoarseWallEndsTheRunStalledWithTheGap) {
 TEST(Stall, TheThreeDLevelOneReferenceCaseReachesTEqualsFive) {
   const fs::path out = scratch("level1");
   ASSERT_EQ(capsule_status("run --quiet --model 3d --mesh 1 --size-ratio 1.1 --ca 0.05 "
-                           "--t-end 5 --out " + out.string()),
+                           "--t-end 5 --out " +
+                           out.string()),
             0);
   const nlohmann::json s = summary(out);
   EXPECT_EQ(s["outcome"], "time_limit");

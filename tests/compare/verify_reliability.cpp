@@ -107,18 +107,20 @@ TEST(OutputFolder, ASweepRefusesADatabaseFolderItDidNotMakeAndAFolderOfAnotherKi
   fs::copy(kCircle.parent_path(), dir / "copy");
   const std::string before = slurp(dir / "copy" / "database.csv");
   int status = 0;
-  const std::string err =
-      capsule_stderr("sweep --quiet --mesh 1 --size-ratios 0.9 --ca 0.05 --out " +
-                         (dir / "copy").string(), status);
+  const std::string err = capsule_stderr(
+      "sweep --quiet --mesh 1 --size-ratios 0.9 --ca 0.05 --out " + (dir / "copy").string(),
+      status);
   EXPECT_EQ(status, 2);
-  EXPECT_NE(err.find("allowed: a new or empty folder, or a sweep folder"), std::string::npos) << err;
+  EXPECT_NE(err.find("allowed: a new or empty folder, or a sweep folder"), std::string::npos)
+      << err;
   EXPECT_EQ(slurp(dir / "copy" / "database.csv"), before);
   EXPECT_FALSE(fs::exists(dir / "copy" / "sweep.json"));
   // A run folder is not a sweep folder, nor a folder of the user's a run folder.
   fs::create_directories(dir / "run");
   std::ofstream(dir / "run" / "case.toml") << "mesh = 1\n";
   EXPECT_EQ(capsule_status("sweep --quiet --mesh 1 --size-ratios 0.9 --ca 0.05 --out " +
-                           (dir / "run").string()), 2);
+                           (dir / "run").string()),
+            2);
   fs::create_directories(dir / "mine");
   std::ofstream(dir / "mine" / "notes.txt") << "mine\n";
   EXPECT_EQ(capsule_status("run --quiet --mesh 1 --t-end 0.1 --out " + (dir / "mine").string()), 2);
@@ -127,8 +129,8 @@ TEST(OutputFolder, ASweepRefusesADatabaseFolderItDidNotMakeAndAFolderOfAnotherKi
   EXPECT_EQ(std::distance(fs::directory_iterator(dir / "mine"), fs::directory_iterator{}), 1);
   // A dangling symbolic link exited 1 with a raw file-system error.
   fs::create_symlink(dir / "nowhere" / "x", dir / "dangling");
-  const std::string link = capsule_stderr("compare --quiet --out " + (dir / "dangling").string(),
-                                          status);
+  const std::string link =
+      capsule_stderr("compare --quiet --out " + (dir / "dangling").string(), status);
   EXPECT_EQ(status, 2);
   EXPECT_NE(link.find("symbolic link"), std::string::npos) << link;
   fs::remove_all(dir);
@@ -139,8 +141,10 @@ TEST(Signals, ASweepStopsItsCasesAndExitsOneHundredFortyThreeOrThirty) {
   const fs::path dir = scratch("signals");
   for (const auto& [sig, code] : {std::pair{SIGTERM, 143}, std::pair{SIGINT, 130}}) {
     const fs::path out = dir / std::to_string(sig);
-    const pid_t sweep = start("sweep --quiet --mesh 3 --size-ratios 0.9,1 --ca 0.05 --jobs 1 "
-                              "--out " + out.string());
+    const pid_t sweep = start(
+        "sweep --quiet --mesh 3 --size-ratios 0.9,1 --ca 0.05 --jobs 1 "
+        "--out " +
+        out.string());
     wait_for(out / "cases" / "a0.9_ca0.05" / "partial" / "history.csv", 30);
     ASSERT_TRUE(fs::exists(out / "cases" / "a0.9_ca0.05" / "partial" / "history.csv"));
     ::kill(sweep, sig);
@@ -187,17 +191,28 @@ TEST(Databases, AreRefusedWithTheFileAndLineBeforeAnythingIsWritten) {
     std::string says;
   };
   const Bad bad[] = {
-      {edited_database(dir, "text.csv", 2, row2(",1.3371586440116705,", ",abc,")), "line 2: column length"},
-      {edited_database(dir, "nan.csv", 2, row2(",1.3371586440116705,", ",nan,")), "line 2: column length"},
-      {edited_database(dir, "negative.csv", 2, row2(",1.3371586440116705,", ",-1.3,")), "line 2: column length"},
-      {edited_database(dir, "truncated.csv", 2, [](const std::string& l) { return l.substr(0, 40); }), "line 2:"},
-      {edited_database(dir, "duplicate.csv", 2, [](const std::string& l) { return l; }, true), "again (first at line 2)"},
-      {edited_database(dir, "mixed.csv", 2, [](const std::string& l) {
-         std::string s = l;
-         s.replace(0, 3, "0.71");
-         s.replace(s.find(",circle,"), 8, ",square,");
-         return s;
-       }, true), "a database holds one scene"},
+      {edited_database(dir, "text.csv", 2, row2(",1.3371586440116705,", ",abc,")),
+       "line 2: column length"},
+      {edited_database(dir, "nan.csv", 2, row2(",1.3371586440116705,", ",nan,")),
+       "line 2: column length"},
+      {edited_database(dir, "negative.csv", 2, row2(",1.3371586440116705,", ",-1.3,")),
+       "line 2: column length"},
+      {edited_database(dir, "truncated.csv", 2,
+                       [](const std::string& l) { return l.substr(0, 40); }),
+       "line 2:"},
+      {edited_database(
+           dir, "duplicate.csv", 2, [](const std::string& l) { return l; }, true),
+       "again (first at line 2)"},
+      {edited_database(
+           dir, "mixed.csv", 2,
+           [](const std::string& l) {
+             std::string s = l;
+             s.replace(0, 3, "0.71");
+             s.replace(s.find(",circle,"), 8, ",square,");
+             return s;
+           },
+           true),
+       "a database holds one scene"},
       {dir, "is a folder"},
   };
   for (const Bad& b : bad) {
@@ -214,7 +229,8 @@ TEST(Databases, AreRefusedWithTheFileAndLineBeforeAnythingIsWritten) {
   std::ofstream(out / "databases.json") << "{}\n";
   std::ofstream(out / "fig12.csv") << "earlier\n";
   EXPECT_EQ(capsule_status("compare --quiet --databases " + kSquare.string() + "," +
-                           (dir / "duplicate.csv").string() + " --out " + out.string()), 2);
+                           (dir / "duplicate.csv").string() + " --out " + out.string()),
+            2);
   EXPECT_EQ(slurp(out / "fig12.csv"), "earlier\n");
   fs::remove_all(dir);
 }
@@ -224,14 +240,16 @@ TEST(Databases, AreRefusedWithTheFileAndLineBeforeAnythingIsWritten) {
 // second sweep was reported failed_or_interrupted.
 TEST(Sweep, ACaseCutShortRunsAgainAndACaseBeingRunIsReportedRunning) {
   const fs::path out = scratch("sweep") / "s";
-  const std::string base = "sweep --quiet --mesh 1 --size-ratios 0.9 --ca 0.05,0.02 --out " + out.string();
+  const std::string base =
+      "sweep --quiet --mesh 1 --size-ratios 0.9 --ca 0.05,0.02 --out " + out.string();
   ASSERT_EQ(capsule_status(base), 0);
   const fs::path cut = out / "cases" / "a0.9_ca0.05" / "summary.json";
   const std::string whole = slurp(cut);
   std::ofstream(cut) << whole.substr(0, whole.size() / 2);
   EXPECT_EQ(capsule_status("sweep --collect --quiet --out " + out.string()), 0);
   EXPECT_NE(slurp(out / "status.csv").find("a0.9_ca0.05,0.9,0.05,failed_or_interrupted"),
-            std::string::npos) << slurp(out / "status.csv");
+            std::string::npos)
+      << slurp(out / "status.csv");
   ASSERT_EQ(capsule_status(base), 0);
   EXPECT_NO_THROW((void)nlohmann::json::parse(slurp(cut)));
   EXPECT_NE(slurp(out / "status.csv").find("a0.9_ca0.05,0.9,0.05,finished"), std::string::npos);
@@ -243,7 +261,8 @@ TEST(Sweep, ACaseCutShortRunsAgainAndACaseBeingRunIsReportedRunning) {
   ASSERT_EQ(::flock(fd, LOCK_EX | LOCK_NB), 0);
   EXPECT_EQ(capsule_status("sweep --collect --quiet --out " + out.string()), 0);
   EXPECT_NE(slurp(out / "status.csv").find("a0.9_ca0.02,0.9,0.02,queued_or_running"),
-            std::string::npos) << slurp(out / "status.csv");
+            std::string::npos)
+      << slurp(out / "status.csv");
   ::close(fd);
   fs::remove_all(out.parent_path());
 }
