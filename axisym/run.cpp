@@ -219,6 +219,8 @@ common::RunResult run(const common::Scene& s, const RunControl& control,
   if (c.criteria.max_length > 1e8) c.criteria.max_length = 8.0 * model.options().a + 4.0;
   c.snapshot_interval = 0.0;
   if (s.quiet) c.progress = nullptr;
+  // A steady solve is cheap in this model: every steady verdict of a pore run is checked.
+  if (s.scene == common::SceneKind::Pore) c.confirm_steady = common::steady_check(dyn);
 
   common::RunResult res;
   res.scene = s;

@@ -83,6 +83,8 @@ class OutcomeDetector {
   /// The steady criterion's value over the last window (largest normal velocity or area
   /// range), or NaN before the history covers a window: the residual summary.json reports.
   double steady_residual() const;
+  /// No steady verdict before time t (a verdict that its check rejected waits for more).
+  void defer_steady(double t) { c_.steady_not_before = t - c_.steady_window; }
 
  private:
   OutcomeCriteria c_;

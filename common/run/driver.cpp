@@ -131,6 +131,7 @@ class DriverRun {
         break;
       }
       outcome_ = sample();
+      if (outcome_ == Outcome::Steady && control_.confirm_steady) check_verdict();
       ++samples_;
       if (!outcome_ && snapshot_every_ && (samples_ - 1) % snapshot_every_ == 0) snapshot();
       if (!outcome_ && restart_steps_ > 0 && integ_.steps() >= restart_steps_) restart();
@@ -229,6 +230,40 @@ class DriverRun {
     if (!counted_.back()) return std::nullopt;
     detector_.add({t_, v->area, v->volume, v->length, true, v->normal_velocity});
     return detector_.check();
+  }
+
+  // The criterion's steady verdict at t_, checked (RunControl::confirm_steady): a rejected
+  // one lets the run go on, and the criterion is heard again 1, 2, 4, ... windows later.
+  void check_verdict() {
+    const std::vector<double> y(integ_.y(), integ_.y() + n_);
+    SteadyCheck c = control_.confirm_steady(y, t_);
+    if (res_.steady_check) {
+      c.attempts = res_.steady_check->attempts + 1;
+      c.rejected_at = res_.steady_check->rejected_at;
+      c.rejected_why = res_.steady_check->rejected_why;
+    } else {
+      c.attempts = 1;
+    }
+    // The check evaluated the model elsewhere; its last evaluation is the run's state again
+    // (a model may keep what its last right-hand side computed, for the outputs).
+    m_.rhs(y.data(), ydot_.data());
+    if (!c.confirmed && c.attempts >= control_.max_steady_checks) {
+      c.note = "not confirmed in " + std::to_string(c.attempts) +
+               " checks, the criterion's verdict stands: the change still to come is not "
+               "bounded (last check: " +
+               c.note + ")";
+    } else if (!c.confirmed) {
+      c.rejected_at.push_back(t_);
+      c.rejected_why.push_back(c.note);
+      const double wait =
+          std::ldexp(control_.criteria.steady_window, static_cast<int>(c.rejected_at.size()) - 1);
+      detector_.defer_steady(t_ + wait - 0.5 * control_.sample_interval);  // samples drift
+      outcome_.reset();
+      if (control_.progress)
+        control_.progress(how_.label + ": the steady verdict at t = " + std::to_string(t_) +
+                          " is not confirmed (" + c.note + "); going on");
+    }
+    res_.steady_check = std::move(c);
   }
 
   void snapshot() { res_.snapshots.push_back({t_, {integ_.y(), integ_.y() + n_}}); }
@@ -347,6 +382,7 @@ Integration integration(const IntegrationDefaults& d, double t_end, double dt,
 void fill_from_driver(RunResult& r, DriverResult&& d) {
   r.outcome = d.outcome;
   r.steady_residual = d.steady_residual;
+  r.steady_check = std::move(d.steady_check);
   r.interrupted_by = d.interrupted_by;
   r.time = d.time;
   r.steps = d.steps;

@@ -61,6 +61,15 @@ struct RunControl {
   /// The stall watchdog's span: the wall seconds without an accepted step after which the
   /// run ends `stalled` (0: ten times the longest step so far, at least two minutes).
   double stall_seconds = 0.0;
+  /// Confirms or rejects a steady verdict of the criterion at the state it accepted
+  /// (steady_check() of steady_drive.hpp; empty: the criterion alone decides). After a
+  /// rejection the run goes on, and the criterion is heard again after one window, then
+  /// two, four, ... (each check is a steady solve). The verdict after max_steady_checks - 1
+  /// rejections stands unconfirmed (steady, SteadyCheck::confirmed false, and why): a
+  /// membrane whose steady solve does not converge (the axisymmetric tension-field law, not
+  /// differentiable where it wrinkles) keeps the criterion's answer, flagged.
+  std::function<SteadyCheck(const std::vector<double>& y, double t)> confirm_steady;
+  int max_steady_checks = 5;
 };
 
 /// The memory a run may plan for: 0.8 of the machine's physical memory, in bytes.
@@ -94,9 +103,10 @@ struct DriverResult {
   History history;
   std::vector<double> state;  // the final state (the last one reached, even if diverged)
   std::vector<Snapshot> snapshots;
-  std::string note;              // why the integrator gave up, if it did
-  int interrupted_by = 0;        // the signal that stopped the run (interrupt.hpp), or 0
-  double steady_residual = NAN;  // the steady criterion's value over the last window
+  std::string note;                         // why the integrator gave up, if it did
+  int interrupted_by = 0;                   // the signal that stopped the run (interrupt.hpp), or 0
+  double steady_residual = NAN;             // the steady criterion's value over the last window
+  std::optional<SteadyCheck> steady_check;  // the last check of a steady verdict, if any
 };
 
 /// Runs `m` from its initial state (or from checkpoint `from`) to its outcome. `scene_json`

@@ -57,6 +57,27 @@ nlohmann::json steady_solve_json(const SteadySolveReport& p) {
             {"verified", p.stable}}}};
 }
 
+nlohmann::json steady_check_json(const SteadyCheck& c) {
+  return {{"method",
+           "the steady solve from the time-stepped state the shape criterion accepted, with "
+           "its stability check; the fixed point's L, L_a and v relative to the state's are "
+           "the change still to come"},
+          {"confirmed", c.confirmed},
+          {"t", number(c.t)},
+          {"residual", number(c.residual)},
+          {"rightmost_eigenvalue", number(c.rightmost)},
+          {"change_to_come",
+           {{"length", number(c.change_length)},
+            {"axial_length", number(c.change_axial_length)},
+            {"velocity", number(c.change_velocity)}}},
+          {"allowed_change", number(c.allowed_change)},
+          {"note", c.note},
+          {"attempts", c.attempts},
+          {"rejected_at", c.rejected_at},
+          {"rejected_why", c.rejected_why},
+          {"wall_seconds", c.wall_seconds}};
+}
+
 nlohmann::json summary(const RunResult& r) {
   const Scene& s = r.scene;
   const ProfileMetrics& m = r.metrics;
@@ -115,6 +136,7 @@ nlohmann::json summary(const RunResult& r) {
          "on the mesh and the fold pattern need not be unique; `capsule study folds` measures "
          "it over mesh levels"}};
   if (r.steady_solve) j["steady_solve"] = steady_solve_json(*r.steady_solve);
+  if (r.steady_check) j["steady_check"] = steady_check_json(*r.steady_check);
   if (!r.note.empty()) j["note"] = r.note;
   j["version"] = version_string();
   return j;

@@ -81,6 +81,26 @@ struct SteadySolveReport {
   bool marginal = false;
 };
 
+/// The check of a time-stepped steady verdict (summary.json "steady_check"): the steady solve
+/// of common/solvers/steady_solve.hpp from the state the shape criterion accepted. The
+/// criterion bounds the rate of change; the solve's fixed point, linearly stable and near the
+/// state, bounds the change still to come (RunControl::confirm_steady).
+struct SteadyCheck {
+  bool confirmed = false;
+  double t = NAN;          // the checked state's time
+  double residual = NAN;   // max |G| the solve reached, in V
+  double rightmost = NAN;  // rightmost eigenvalue at the solution, V / ell (NaN: not computed)
+  /// The fixed point's L, L_a and v relative to the state's: the change still to come.
+  double change_length = NAN, change_axial_length = NAN, change_velocity = NAN;
+  double allowed_change = NAN;  // the largest |change| confirmed
+  std::string note;             // why not confirmed, or what confirmed it
+  double wall_seconds = 0;      // this check's own time
+  int attempts = 0;             // checks in the run, this one included
+  /// The verdicts not confirmed before this one: their times and why.
+  std::vector<double> rejected_at;
+  std::vector<std::string> rejected_why;
+};
+
 struct RunResult {
   /// Stopped by SIGINT or SIGTERM (common/run/interrupt.hpp): no outcome, nothing to write;
   /// the checkpoint and live files stay for --resume.
@@ -113,6 +133,8 @@ struct RunResult {
   std::optional<FoldReport> folds;
   /// `--steady`: the solve, the stability check and the verification run.
   std::optional<SteadySolveReport> steady_solve;
+  /// The check of the time-stepped steady verdict, where the model makes one.
+  std::optional<SteadyCheck> steady_check;
   /// 3D: the z = 0 cross-section (x, y), written as cross_section.csv.
   std::vector<std::array<double, 2>> cross_section;
   /// The model's final state vector (model-specific; axisym: the start of a continuation).

@@ -177,7 +177,9 @@ DriverResult steady_drive(Dynamics& m, const Integration& how, const RunControl&
   // first step is small and grows step by step, each step a new LU of I - gamma J, the dear
   // part in 3D. Capped steps only add accuracy.
   hv.first_step = hv.max_step = control.sample_interval;
-  DriverResult d = drive(from, hv, control, scene_json);
+  RunControl vc = control;
+  vc.confirm_steady = nullptr;  // the solution is the check's own answer
+  DriverResult d = drive(from, hv, vc, scene_json);
   report.verification = std::string(outcome_name(d.outcome));
   report.verification_residual = d.steady_residual;
   report.verification_jacobians = d.jacobian_evaluations - (from.handed_over() ? 1 : 0);
@@ -185,6 +187,52 @@ DriverResult steady_drive(Dynamics& m, const Integration& how, const RunControl&
   report.verification_seconds = d.wall_seconds;
   judge_verification(m, s.state, report, d);
   return timed(std::move(d));
+}
+
+std::function<SteadyCheck(const std::vector<double>&, double)> steady_check(Dynamics& m) {
+  return [&m](const std::vector<double>& y, double t) {
+    const auto start = Clock::now();
+    SteadyCheck c;
+    c.t = t;
+    c.allowed_change = kSteadyChange;
+    // From pseudo-time steps of the default size: the solve follows the flow where the state
+    // is not yet near steady, and lands on the fixed point the flow goes to.
+    const SteadySolveResult s = solve_steady(m, y);
+    c.residual = s.residual;
+    c.rightmost = s.stability.rightmost;
+    const std::optional<SampleValues> a = m.sample(y.data());
+    const std::optional<SampleValues> b = s.converged ? m.sample(s.state.data()) : std::nullopt;
+    if (a && b) {
+      c.change_length = b->length / a->length - 1.0;
+      c.change_axial_length = b->axial_length / a->axial_length - 1.0;
+      c.change_velocity = b->velocity / a->velocity - 1.0;
+    }
+    const double change = std::max(
+        {std::abs(c.change_length), std::abs(c.change_axial_length), std::abs(c.change_velocity)});
+    char note[240];
+    if (!s.converged) {
+      std::snprintf(note, sizeof note, "the steady solve from it did not converge: %s",
+                    s.note.c_str());
+    } else if (!(s.stability.rightmost <= kMarginalRate)) {
+      std::snprintf(note, sizeof note,
+                    "the steady solve from it reached an equilibrium time stepping leaves "
+                    "(rightmost eigenvalue %.3g V/ell)",
+                    s.stability.rightmost);
+    } else if (!(change <= kSteadyChange)) {
+      std::snprintf(note, sizeof note,
+                    "the fixed point near it differs by %.2g in L, L_a or v (allowed %.0e)", change,
+                    kSteadyChange);
+    } else {
+      c.confirmed = true;
+      std::snprintf(note, sizeof note,
+                    "the steady solve from it converged (residual %.1e) to a linearly stable "
+                    "state (rightmost eigenvalue %.3g V/ell) that differs by %.1e at most",
+                    s.residual, s.stability.rightmost, change);
+    }
+    c.note = note;
+    c.wall_seconds = seconds_since(start);
+    return c;
+  };
 }
 
 namespace {
@@ -203,6 +251,7 @@ DriverResult solve_from_time_stepping(Dynamics& m, const Integration& how,
   pre.restart_steps = 0;
   RunControl quiet = control;
   quiet.folder.clear();
+  quiet.confirm_steady = nullptr;  // the solve follows
   quiet.snapshot_interval = 0.0;
   // The solve polishes what the run reaches: ten times the criterion's tolerance is enough,
   // and a run can hover near the tolerance itself for a long time (3D reference case, level 2).
@@ -216,19 +265,42 @@ DriverResult solve_from_time_stepping(Dynamics& m, const Integration& how,
                 std::string(outcome_name(d.outcome)).c_str(), d.wall_seconds);
   DriverResult r =
       steady_drive(m, how, control, scene_to_json(s), d.state, before + name, report, o);
-  if (report.solve.converged) return r;
+  // Where time stepping's verdicts are checked (axisymmetric pores), an equilibrium the flow
+  // leaves is no answer either: the flow's outcome, checked, is (from the first-guess state the
+  // solve can land on a spurious one, far shorter than the flow's).
+  const bool unstable = r.outcome == Outcome::UnstableEquilibrium;
+  if (report.solve.converged && !(unstable && control.confirm_steady)) return r;
   // No convergence from the state the flow reaches either: the answer is time stepping's, not
   // "diverged" (near Ca_max the solve can stall from a state time stepping has nearly settled,
   // and above it the flow elongates). A run that stopped early, at the loose tolerance or at
   // kFirstGuessTime, is run again to the outcome by the run's own criterion.
+  const std::string failed =
+      report.solve.converged ? "an equilibrium time stepping leaves" : "no convergence";
   const bool early =
       d.outcome == Outcome::Steady || (d.outcome == Outcome::TimeLimit && t_end < how.t_end);
   if (early && control.progress)
-    control.progress("steady: no convergence from " + std::string(name) +
+    control.progress("steady: " + failed + " from " + std::string(name) +
                      "; time stepping to the outcome by the run's criterion");
   DriverResult t = early ? drive(at, how, control, scene_to_json(s)) : d;
-  t.note = "steady solve: " + report.solve.note + " from " + before + name +
-           "; the outcome is time stepping's" + (t.note.empty() ? "" : "; " + t.note);
+  // A verdict the check confirmed is a state from which the solve converged: that solve,
+  // verified, is the answer (where the solve from the first-guess state stalled and the flow
+  // then left a plateau: docs/method.md 6.4).
+  if (early && t.outcome == Outcome::Steady && t.steady_check && t.steady_check->confirmed) {
+    char confirmed[96];
+    std::snprintf(confirmed, sizeof confirmed,
+                  "the time-stepped state at t = %.3g (steady, confirmed)", t.time);
+    SteadySolveReport again;
+    DriverResult r2 =
+        steady_drive(m, how, control, scene_to_json(s), t.state,
+                     before + "after " + failed + " from " + name + ": " + confirmed, again, o);
+    if (again.solve.converged && r2.outcome == Outcome::Steady) {
+      report = std::move(again);
+      return r2;
+    }
+  }
+  t.note = "steady solve: " + (report.solve.converged ? failed : report.solve.note) + " from " +
+           before + name + "; the outcome is time stepping's" +
+           (t.note.empty() ? "" : "; " + t.note);
   return t;
 }
 

@@ -4,6 +4,7 @@
 // of the time stepper from the solution, and the fallback to time stepping where the solve
 // does not converge. The solver decides nothing about runs; this file does.
 
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -28,6 +29,17 @@ inline constexpr double kMarginalRate = 0.05;
 
 /// Time-stepped before a steady solve that has no first guess, in ell / V.
 inline constexpr double kFirstGuessTime = 2.0;
+
+/// The largest relative change of L, L_a or v from a time-stepped steady state to the fixed
+/// point near it that steady_check() confirms.
+inline constexpr double kSteadyChange = 1e-3;
+
+/// RunControl::confirm_steady for model m: the steady solve from the state the criterion
+/// accepted, started as Newton (the state is near steady), with its stability check.
+/// Confirmed when it converges to a linearly stable state (rightmost eigenvalue at most
+/// kMarginalRate) whose L, L_a and v differ from the state's by at most kSteadyChange. The
+/// time-stepped state stays the run's answer; the check says how far it is from the end.
+std::function<SteadyCheck(const std::vector<double>&, double)> steady_check(Dynamics& m);
 
 /// What a model's run calls: drive() (time stepping, or resuming `from`), or for a scene
 /// with steady_solve steady_drive() from control.first_guess, or else from the state a BDF

@@ -4,12 +4,14 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
 #include "axisym/model.hpp"
 #include "axisym/run.hpp"
 #include "common/physics/quadrature.hpp"
+#include "common/run/steady_drive.hpp"
 #include "tests/support/support.hpp"
 
 using namespace capsule;
@@ -85,7 +87,16 @@ TEST(AxisymReference, NearRigidCapsuleMovesLikeARigidSphere) {
     const common::RunResult r = axisym::run(s);
     ASSERT_EQ(r.outcome, common::Outcome::Steady) << lambda;
     EXPECT_NEAR(r.velocity / rigid_sphere_velocity(lambda), 1.0, tol) << lambda;
-    EXPECT_NEAR(r.metrics.length / (2 * lambda), 1.0, 5e-3) << "nearly undeformed";
+    if (lambda < 0.4) {
+      EXPECT_NEAR(r.metrics.length / (2 * lambda), 1.0, 5e-3) << "nearly undeformed";
+    } else {
+      // The membrane without bending stiffness is compressed at the rear, and there it caves
+      // in (t = 1.5-3; L_a 3.3 % short at level 3, 3.1 % at level 4): the sphere is no steady
+      // state of the model, only a plateau the criterion alone took for one at t = 1.1. The
+      // velocity stays the rigid sphere's.
+      EXPECT_LT(r.metrics.axial_length / (2 * lambda), 0.98) << "rear caved in";
+      EXPECT_GT(r.time, 2.0);
+    }
   }
 }
 
@@ -162,7 +173,7 @@ TEST(AxisymExtension, SmallCaDeformationIsLinearInCa) {
 }
 
 TEST(AxisymSteady, ShapeCriterionStopsWhereTheLongRunArrives) {
-  // Ca = 0.01, where the whole deformation is small: the paper's area criterion stops
+  // Small Ca, where the whole deformation is small: the paper's area criterion stops
   // a/R = 0.7 early, with L_a several per cent above its t = 30 value. The default (shape)
   // criterion must give L, L_a, v within 0.1 % of the t = 30 run (data/long_runs.csv),
   // with the residual it reports below its tolerance.
@@ -180,18 +191,30 @@ TEST(AxisymSteady, ShapeCriterionStopsWhereTheLongRunArrives) {
     EXPECT_NEAR(r.metrics.length / t.number("length", i), 1.0, 1e-3) << s.size_ratio;
     EXPECT_NEAR(r.metrics.axial_length / t.number("axial_length", i), 1.0, 1e-3) << s.size_ratio;
     EXPECT_NEAR(r.velocity / t.number("velocity", i), 1.0, 1e-3) << s.size_ratio;
+    // Each verdict is checked by a steady solve from the state (level 4, a/R 0.6, Ca 0.002:
+    // the criterion alone stopped at t = 5.9 on a plateau the flow leaves, L_a 0.47 % off).
+    ASSERT_TRUE(r.steady_check.has_value());
+    EXPECT_TRUE(r.steady_check->confirmed) << r.steady_check->note;
+    EXPECT_LT(std::abs(r.steady_check->change_axial_length), common::kSteadyChange);
 
-    // The paper's criterion, kept as an option, stops earlier and further off (by per cents
-    // at a/R = 0.7, hardly at 0.9).
+    // The paper's criterion, kept as an option, first says steady earlier and further off (by
+    // per cents at a/R = 0.7; the Ca 0.01 rows); the check holds such a verdict until the
+    // steady solve confirms it, so that the run ends as near the long run as the default.
+    if (s.ca != 0.01) continue;
     s.steady_criterion = common::SteadyCriterion::Area;
     const common::RunResult area = axisym::run(s);
     ASSERT_EQ(area.outcome, common::Outcome::Steady);
-    EXPECT_LT(area.time, r.time);
     const double la = t.number("axial_length", i);
-    EXPECT_LT(std::abs(r.metrics.axial_length / la - 1.0),
-              std::abs(area.metrics.axial_length / la - 1.0));
+    EXPECT_NEAR(area.metrics.axial_length / la, 1.0, 1e-3) << s.size_ratio;
     if (s.size_ratio < 0.8) {
-      EXPECT_GT(area.metrics.axial_length / la - 1.0, 0.01);
+      ASSERT_TRUE(area.steady_check.has_value());
+      ASSERT_FALSE(area.steady_check->rejected_at.empty());
+      const double first = area.steady_check->rejected_at.front();
+      EXPECT_LT(first, r.time);
+      const common::History& h = area.history;
+      const std::size_t k = std::lower_bound(h.t.begin(), h.t.end(), first - 1e-9) - h.t.begin();
+      ASSERT_LT(k, h.t.size());
+      EXPECT_GT(h.axial_length[k] / la - 1.0, 0.01);
     }
   }
 }

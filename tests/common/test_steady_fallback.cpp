@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "common/run/steady_drive.hpp"
+#include "tests/support/relaxation_toy.hpp"
 
 namespace {
 
@@ -122,50 +123,19 @@ TEST(SteadyFallback, ARunThatReachedTheTimeLimitIsNotRunAgain) {
 
 namespace {
 
-// A relaxation of 12 unknowns at distinct rates, y_i' = r_i (1 + i - y_i), with a (zero) steady
-// drift, so that the steady solve converges and the stability check and the verification run
-// follow; it counts the model Jacobians it evaluates.
-class SolvableRelaxation final : public Toy {
- public:
-  static constexpr int n = 12;
-  static double rate(int i) { return 1.0 + 0.5 * i; }
-  int state_size() const override { return n; }
-  std::vector<double> initial_state() const override { return std::vector<double>(n, 0.0); }
-  bool rhs(const double* y, double* ydot) override {
-    ++rhs_;
-    for (int i = 0; i < n; ++i) ydot[i] = rate(i) * (1.0 + i - y[i]);
-    return true;
-  }
-  bool jacobian(const double*, double* jac) override {
-    ++jacobians;
-    std::fill_n(jac, n * n, 0.0);
-    for (int i = 0; i < n; ++i) jac[i * n + i] = -rate(i);
-    return true;
-  }
-  double normal_velocity(const double*, const double* ydot) override {
-    double m = 0.0;
-    for (int i = 0; i < n; ++i) m = std::max(m, std::abs(ydot[i]));
-    return m;
-  }
-  bool steady_drift(const double*, double* drift) override {
-    std::fill_n(drift, n, 0.0);
-    return true;
-  }
-  bool steady_drift_jacobian(const double*, Eigen::MatrixXd& u, Eigen::MatrixXd& v) override {
-    u = Eigen::MatrixXd::Zero(n, 1), v = Eigen::MatrixXd::Zero(1, n);  // the drift is zero
-    return true;
-  }
-  int jacobians = 0;
-};
+// The relaxation toy with y_i' = (1 + 0.5 i) (1 + i - y_i) from 0.
+capsule::testing::LinearRelaxation solvable() {
+  return capsule::testing::LinearRelaxation(1.0, 0.5, 1.0, 0.0);
+}
 
 }  // namespace
 
 TEST(SteadyFallback, TheVerificationRunStartsFromTheSolvesJacobian) {
-  SolvableRelaxation m;
+  capsule::testing::LinearRelaxation m = solvable();
   common::Integration how;
   how.t_end = 40.0;
   common::RunControl c;
-  c.first_guess.assign(SolvableRelaxation::n, 5.0);
+  c.first_guess.assign(capsule::testing::LinearRelaxation::n, 5.0);
   common::SteadySolveReport report;
   const common::DriverResult d =
       common::steady_drive(m, how, c, "{}", c.first_guess, "a guess", report);
@@ -185,7 +155,7 @@ TEST(SteadyFallback, TheVerificationRunStartsFromTheSolvesJacobian) {
 // given guess and its stability check: no verification run, nothing to fall back on, and
 // summary.json says it was not verified.
 TEST(SteadyFallback, WithoutTimeSteppingTheSolveIsStableButNotVerified) {
-  SolvableRelaxation m;
+  capsule::testing::LinearRelaxation m = solvable();
   common::Integration how;
   how.t_end = 40.0;
   common::RunControl c;
@@ -196,7 +166,7 @@ TEST(SteadyFallback, WithoutTimeSteppingTheSolveIsStableButNotVerified) {
   const common::DriverResult none = common::drive_scene(m, how, c, s, nullptr, report);
   EXPECT_EQ(none.outcome, common::Outcome::Diverged);  // no guess, and no run to make one
   EXPECT_LE(m.rhs_evaluations(), 1);                   // the one sample of the state it reports
-  c.first_guess.assign(SolvableRelaxation::n, 5.0);
+  c.first_guess.assign(capsule::testing::LinearRelaxation::n, 5.0);
   const common::DriverResult d = common::drive_scene(m, how, c, s, nullptr, report);
   ASSERT_TRUE(report->solve.converged) << report->solve.note;
   EXPECT_EQ(d.outcome, common::Outcome::Steady) << d.note;
@@ -204,5 +174,6 @@ TEST(SteadyFallback, WithoutTimeSteppingTheSolveIsStableButNotVerified) {
   EXPECT_FALSE(report->stable);
   EXPECT_EQ(report->verification, "not run");
   EXPECT_EQ(d.linear_setups, 0);  // no BDF step was taken
-  for (int i = 0; i < SolvableRelaxation::n; ++i) EXPECT_NEAR(d.state[i], 1.0 + i, 1e-6);
+  for (int i = 0; i < capsule::testing::LinearRelaxation::n; ++i)
+    EXPECT_NEAR(d.state[i], 1.0 + i, 1e-6);
 }
