@@ -34,7 +34,7 @@ add_library(capsule_inverse STATIC inverse/infer.cpp inverse/databases.cpp)
 target_link_libraries(capsule_inverse PUBLIC capsule_sweep capsule_axisym capsule_figures)
 
 add_library(capsule_studies STATIC studies/study.cpp studies/study_convergence.cpp
-  studies/bench.cpp studies/work_precision.cpp studies/report.cpp)
+  studies/bench.cpp studies/work_precision.cpp studies/steady_check_study.cpp studies/report.cpp)
 target_link_libraries(capsule_studies PUBLIC capsule_pairing PRIVATE OpenMP::OpenMP_CXX)
 
 # The command line: parsing (CLI11), the subcommands, exit statuses.

@@ -72,13 +72,16 @@ std::string scene_list(const RawScene& raw, const std::string& key, const std::s
 }
 
 OutKind study_kind(const std::string& name) {
-  const std::string table = name == "stability"     ? "stability.csv"
-                            : name == "film"        ? "film.json"
-                            : name == "folds"       ? "folds.csv"
-                            : name == "convergence" ? "convergence.json"
-                                                    : "work_precision.csv";
-  // work-precision: a killed study is resumed in its folder, whose runs/ it has begun.
-  if (name == "work-precision") return {"a study work-precision folder", {table, "runs"}, {}};
+  const std::string table = name == "stability"      ? "stability.csv"
+                            : name == "film"         ? "film.json"
+                            : name == "folds"        ? "folds.csv"
+                            : name == "convergence"  ? "convergence.json"
+                            : name == "steady-check" ? "steady_check.csv"
+                                                     : "work_precision.csv";
+  // work-precision, steady-check: a killed study is resumed in its folder, whose runs/ it has
+  // begun.
+  if (name == "work-precision" || name == "steady-check")
+    return {"a study " + name + " folder", {table, "runs"}, {}};
   return {"a study " + name + " folder", {table}, {}};
 }
 

@@ -25,6 +25,10 @@ class ReportCommand final : public Subcommand {
                     "folder of the work-precision runs, finished ones reused (default "
                     "data/work_precision of the data folder)")
         ->type_name("FOLDER");
+    app->add_option("--steady-check-cache", steady_cache_,
+                    "folder of the steady-check runs, finished ones reused (default "
+                    "data/steady_check of the data folder)")
+        ->type_name("FOLDER");
     app->add_flag("--quick", runs_.quick,
                   "no axisymmetric level-5 and no 3D level-4 runs (the cached ones are used), the "
                   "bench's quick table");
@@ -44,11 +48,18 @@ class ReportCommand final : public Subcommand {
         cache_.empty() ? data_dir() / "work_precision" : std::filesystem::path(cache_);
     if (const std::string e = out_problem(cache, &kWorkPrecisionCache); !e.empty())
       return input_error("report", "--cache" + e.substr(e.find(':')));
-    return exit_status([&] { return report_command(program_, runs_, cache, out); });
+    if (app->count("--steady-check-cache") > 0 && steady_cache_.empty())
+      return input_error("report",
+                         "--steady-check-cache: \"\" is not allowed; allowed: a folder name");
+    const std::filesystem::path steady =
+        steady_cache_.empty() ? data_dir() / "steady_check" : std::filesystem::path(steady_cache_);
+    if (const std::string e = out_problem(steady, &kSteadyCheckCache); !e.empty())
+      return input_error("report", "--steady-check-cache" + e.substr(e.find(':')));
+    return exit_status([&] { return report_command(program_, runs_, cache, steady, out); });
   }
 
  private:
-  std::string program_, out_, cache_;
+  std::string program_, out_, cache_, steady_cache_;
   WorkPrecisionRuns runs_;
 };
 

@@ -285,10 +285,50 @@ std::string published_section(const std::string& program, const fs::path& scratc
   return o.str() + "\n";
 }
 
+// The steady verdict against the long runs (study steady-check): per case and level the
+// criterion's first verdict and the checked one, their largest relative error in L, L_a, v.
+std::string steady_check_section(const std::vector<Row>& rows, const std::string& command) {
+  std::ostringstream o;
+  o << "## Steady verdicts against runs to t = 30\n\n" << provenance(command);
+  o << "Axisymmetric model, plain membrane. The shape criterion bounds the rate of change; each "
+       "of its verdicts is checked by a steady solve from the accepted state, and the run goes "
+       "on where the solve does not converge to a stable state within 0.1 % of it. Errors: the "
+       "largest relative error in L, L_a and v against the run to t = 30 that never stops "
+       "early; 'criterion alone' is the first verdict, 'checked' the one the run reports.\n\n"
+       "| level | a/R | Ca | criterion alone: t | error | checked: t | error | rejected at | "
+       "change to come | outcome |\n|---|---|---|---|---|---|---|---|---|---|\n";
+  auto worst = [](const Row& r, const std::string& prefix) {
+    double e = 0.0;
+    for (const char* k : {"length", "axial_length", "velocity"})
+      e = std::max(e, std::abs(number(r, prefix + k)));
+    return e;
+  };
+  double worst_criterion = 0.0, worst_checked = 0.0;
+  for (const Row& r : rows) {
+    if (r.at("outcome") == "not run") continue;
+    // Worst cases over the verdicts: a run the criterion never called steady has none.
+    const bool steady = r.at("outcome") == "steady";
+    const double ec = r.at("criterion_t").empty() ? NAN : worst(r, "criterion_error_");
+    const double ek = steady ? worst(r, "error_") : NAN;
+    if (std::isfinite(ec)) worst_criterion = std::max(worst_criterion, ec);
+    if (std::isfinite(ek)) worst_checked = std::max(worst_checked, ek);
+    o << "| " << r.at("level") << " | " << r.at("size_ratio") << " | " << r.at("ca") << " | "
+      << fmt("%.1f", number(r, "criterion_t")) << " | " << fmt("%.2e", ec) << " | "
+      << fmt("%.1f", number(r, "t")) << " | " << fmt("%.2e", worst(r, "error_")) << " | "
+      << (r.at("rejected_at").empty() ? "-" : r.at("rejected_at")) << " | "
+      << fmt("%.1e", number(r, "change_to_come")) << " | " << r.at("outcome") << " |\n";
+  }
+  o << "\nLargest error over the verdicts: criterion alone " << fmt("%.2e", worst_criterion)
+    << ", checked " << fmt("%.2e", worst_checked)
+    << ". A run that ends `time_limit` has no verdict: its shape still moves at t = 40 (the "
+       "error column then compares its t = 40 state).\n\n";
+  return o.str();
+}
+
 }  // namespace
 
 bool report_command(const std::string& program, const WorkPrecisionRuns& runs,
-                    const fs::path& cache, const fs::path& out) {
+                    const fs::path& cache, const fs::path& steady_cache, const fs::path& out) {
   const bool quick = runs.quick || runs.cached_only;
   fs::create_directories(out);
   const std::string wp = "capsule study work-precision" +
@@ -298,6 +338,13 @@ bool report_command(const std::string& program, const WorkPrecisionRuns& runs,
                          " --cache " + cache.string() + " --out " + out.string();
   if (!work_precision_study(program, runs, cache, out)) return false;
   const std::vector<Row> rows = read_rows(out / "work_precision.csv");
+  const std::string sc = "capsule study steady-check" +
+                         std::string(runs.cached_only ? " --cached"
+                                     : runs.quick     ? " --quick"
+                                                      : "") +
+                         " --cache " + steady_cache.string() + " --out " + out.string();
+  if (!steady_check_study(program, runs, steady_cache, out)) return false;
+  const std::string steady = steady_check_section(read_rows(out / "steady_check.csv"), sc);
 
   // The main job in a scratch folder (its result.h5 is no record); the README shows its
   // profiles, so this command draws them too.
@@ -322,7 +369,7 @@ bool report_command(const std::string& program, const WorkPrecisionRuns& runs,
     << "![Work-precision diagram](work_precision.png)\n\n"
     << convergence_section(rows, wp) << models_section(rows, cache, wp) << reference
     << "![Profiles of the reference case, both models](fig5a.png)\n\n"
-    << published;
+    << published << steady;
   common::write_text_atomic(out / "validation.md", v.str());
 
   std::ostringstream p;

@@ -31,10 +31,17 @@ struct WorkPrecisionRuns {
 bool work_precision_study(const std::string& program, const WorkPrecisionRuns& runs,
                           const std::filesystem::path& cache, const std::filesystem::path& out);
 
+/// `study steady-check` (steady_check_study.cpp): the axisymmetric model's checked steady
+/// verdict and the shape criterion's first one against runs to t = 30, at small Ca (a/R
+/// 0.6-0.9) and levels 3-5 (quick: 3-4); runs are `program run` processes kept in `cache`.
+bool steady_check_study(const std::string& program, const WorkPrecisionRuns& runs,
+                        const std::filesystem::path& cache, const std::filesystem::path& out);
+
 /// `capsule report` (report.cpp): the work-precision study (runs from `cache`), the main job and
 /// the bench, written as validation.md, performance.md and the work-precision figure into out.
 bool report_command(const std::string& program, const WorkPrecisionRuns& runs,
-                    const std::filesystem::path& cache, const std::filesystem::path& out);
+                    const std::filesystem::path& cache, const std::filesystem::path& steady_cache,
+                    const std::filesystem::path& out);
 
 /// Prints the performance table of DESIGN section 11 (`part`: all, or one of its parts).
 bool bench_command(bool quick, const std::string& part = "all");
