@@ -19,13 +19,23 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// A measured quantity: its option, its error option, the allowed range (open interval).
+// A measured quantity: its option, its error option, the allowed range (open interval), and
+// the error assumed when its error option is not given: absolute for lengths (in ell), relative
+// for velocities (0: none assumed).
 struct Quantity {
   const char* flag;
   const char* help;
   double lo, hi;
+  double assumed_error;
+  bool relative;
   std::string value, error;
 };
+
+// Default errors, for a user who measures from an image and gives none: one pixel for the
+// lengths of an image with 50 pixels across the half-width ell (the resolution of the paper's
+// section 4.4 images), half a pixel for a_app (the revolved profile averages the edge over the
+// whole contour), and 1 % for velocities.
+constexpr double kPixel = 0.02;
 
 class InferCommand final : public Subcommand {
  public:
@@ -43,7 +53,11 @@ class InferCommand final : public Subcommand {
     for (Quantity& q : q_) {
       app->add_option(q.flag, q.value, q.help)->type_name("NUMBER");
       app->add_option(std::string(q.flag) + "-error", q.error,
-                      std::string("standard uncertainty of ") + (q.flag + 2) + ", same unit")
+                      std::string("standard uncertainty of ") + (q.flag + 2) + ", same unit" +
+                          (q.assumed_error <= 0.0 ? std::string(" (default 0)")
+                           : q.relative           ? " (default 1 % of it)"
+                                                  : " (default " + exact_number(q.assumed_error) +
+                                              ": a pixel of a 50-pixel ell)"))
           ->type_name("NUMBER");
     }
     app->add_option("--database", database_,
@@ -130,6 +144,9 @@ class InferCommand final : public Subcommand {
           return fail(flag + "-error: " + q.error + " is not allowed; allowed: a number in [0, " +
                       q.value + ")");
         slots[i]->error = *e;
+      } else if (app->count(flag) > 0 && q.assumed_error > 0.0) {
+        slots[i]->error = q.relative ? q.assumed_error * slots[i]->value : q.assumed_error;
+        assumed_.push_back({flag + "-error", slots[i]->error});
       }
     }
     if (!in.metric[kLength].given() || !in.metric[kApparentSize].given())
@@ -178,6 +195,9 @@ class InferCommand final : public Subcommand {
                           {"pore", pore_},
                           {"model", r.model},
                           {"evaluations", r.evaluations}};
+      nlohmann::json assumed = nlohmann::json::object();
+      for (const auto& [flag, e] : assumed_) assumed[flag] = e;
+      j["assumed_errors"] = assumed;
       if (r.status == "ok") {
         j["size_ratio"] = {{"value", r.a}, {"error", r.a_error}};
         j["ca"] = {{"value", r.ca}, {"error", r.ca_error}};
@@ -196,6 +216,18 @@ class InferCommand final : public Subcommand {
       return;
     }
     std::printf("model: %s (%d evaluations)\n", r.model.c_str(), r.evaluations);
+    if (!assumed_.empty()) {
+      std::string line;
+      for (const auto& [flag, e] : assumed_) {
+        char b[80];
+        std::snprintf(b, sizeof b, "%s %.3g", flag.c_str(), e);
+        line += (line.empty() ? "" : ", ") + std::string(b);
+      }
+      std::printf(
+          "assumed errors (none given: a pixel, 0.02 ell, for L and L_a, half one for "
+          "a_app, 1 %% for velocities): %s\n",
+          line.c_str());
+    }
     if (r.status != "ok") {
       std::printf("no answer (%s): %s\n", r.status.c_str(), r.message.c_str());
       return;
@@ -212,15 +244,18 @@ class InferCommand final : public Subcommand {
 
   std::string pore_ = "square", database_, mesh_ = "3";
   bool json_ = false;
+  mutable std::vector<std::pair<std::string, double>> assumed_;  // error options filled in
   std::vector<Quantity> q_ = {
-      {"--length", "measured capsule length L / ell", 0.0, 10.0, "", ""},
+      {"--length", "measured capsule length L / ell", 0.0, 10.0, kPixel, false, "", ""},
       {"--apparent-size", "apparent size a_app / ell (the yz profile revolved about the axis)", 0.0,
-       1.5, "", ""},
-      {"--axial-length", "measured axial length L_a / ell (on the axis)", 0.0, 10.0, "", ""},
-      {"--velocity-ratio", "measured v_O / V (capsule over mean flow velocity)", 0.0, 3.0, "", ""},
-      {"--velocity", "capsule velocity v_O, m/s", 0.0, 100.0, "", ""},
-      {"--viscosity", "suspending-fluid viscosity mu, Pa s", 0.0, 1e4, "", ""},
-      {"--mean-velocity", "mean flow velocity V in the pore, m/s", 0.0, 100.0, "", ""}};
+       1.5, kPixel / 2, false, "", ""},
+      {"--axial-length", "measured axial length L_a / ell (on the axis)", 0.0, 10.0, kPixel, false,
+       "", ""},
+      {"--velocity-ratio", "measured v_O / V (capsule over mean flow velocity)", 0.0, 3.0, 0.01,
+       true, "", ""},
+      {"--velocity", "capsule velocity v_O, m/s", 0.0, 100.0, 0.01, true, "", ""},
+      {"--viscosity", "suspending-fluid viscosity mu, Pa s", 0.0, 1e4, 0.0, false, "", ""},
+      {"--mean-velocity", "mean flow velocity V in the pore, m/s", 0.0, 100.0, 0.01, true, "", ""}};
 };
 
 }  // namespace

@@ -266,3 +266,37 @@ TEST(Sweep, ACaseCutShortRunsAgainAndACaseBeingRunIsReportedRunning) {
   ::close(fd);
   fs::remove_all(out.parent_path());
 }
+
+// Issue 30 item 5: the paper's own section-4.4 inputs, typed without error options, were
+// refused ("no_solution ... misses them by 6.0 standard errors": no measurement error at
+// all). Without them infer assumes a pixel (0.02 ell) for L, half one for a_app and 1 % for
+// the velocity, says so, and answers; the small capsule meets the paper's 0.08 N/m.
+TEST(Infer, TheSection44InputsWithoutErrorOptionsAnswerAndSayWhatWasAssumed) {
+  const capsule::testing::CsvTable t =
+      capsule::testing::read_reference_table("section44_capsules.csv");
+  for (std::size_t i = 0; i < t.rows(); ++i) {
+    const std::string name = t.text("capsule", i);
+    const double velocity = t.number("velocity_mm_s", i) * 1e-3;
+    const std::string cmd = std::string(CAPSULE_BINARY) + " infer --json --pore square --length " +
+                            t.text("length", i) + " --apparent-size " +
+                            t.text("apparent_size_ratio", i) + " --velocity " +
+                            std::to_string(velocity) + " --viscosity 1 2>/dev/null";
+    FILE* p = ::popen(cmd.c_str(), "r");
+    std::string out;
+    char buf[512];
+    while (std::fgets(buf, sizeof buf, p)) out += buf;
+    EXPECT_EQ(WEXITSTATUS(::pclose(p)), 0) << name << ": " << out;
+    const nlohmann::json j = nlohmann::json::parse(out);
+    ASSERT_EQ(j["status"], "ok") << name << ": " << j["message"];
+    const nlohmann::json& a = j["assumed_errors"];
+    EXPECT_DOUBLE_EQ(a["--length-error"].get<double>(), 0.02) << name;
+    EXPECT_DOUBLE_EQ(a["--apparent-size-error"].get<double>(), 0.01) << name;
+    EXPECT_NEAR(a["--velocity-error"].get<double>(), 0.01 * velocity, 1e-12) << name;
+    EXPECT_FALSE(a.contains("--viscosity-error")) << name;  // mu is the user's, taken as exact
+    const double g = j["shear_modulus"]["value"], e = j["shear_modulus"]["error"];
+    EXPECT_NEAR(g, t.number("g_s_N_m", i), 2 * e) << name;
+    if (name == "small") {
+      EXPECT_NEAR(g, t.number("g_s_N_m", i), 0.01);
+    }
+  }
+}
