@@ -116,7 +116,7 @@ class InferCommand final : public Subcommand {
  private:
   // The measured values and errors of the options into in, with their combinations
   // checked; 0, or the exit status of the refusal.
-  int read_measurements(InferInput& in) const {
+  int read_measurements(InferInput& in) {
     auto fail = [](const std::string& m) { return input_error("infer", m); };
     Measured* slots[] = {&in.metric[kLength],
                          &in.metric[kApparentSize],
@@ -244,7 +244,7 @@ class InferCommand final : public Subcommand {
 
   std::string pore_ = "square", database_, mesh_ = "3";
   bool json_ = false;
-  mutable std::vector<std::pair<std::string, double>> assumed_;  // error options filled in
+  std::vector<std::pair<std::string, double>> assumed_;  // error options filled in
   std::vector<Quantity> q_ = {
       {"--length", "measured capsule length L / ell", 0.0, 10.0, kPixel, false, "", ""},
       {"--apparent-size", "apparent size a_app / ell (the yz profile revolved about the axis)", 0.0,

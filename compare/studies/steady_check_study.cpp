@@ -14,7 +14,6 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -48,14 +47,20 @@ common::Scene scene_of(const Case& c, int level, bool long_run) {
   return s;
 }
 
-// The run from the cache, or run now (unless `run` is false); its summary, or null.
-nlohmann::json run_of(const std::string& program, const Case& c, int level, bool long_run,
-                      const fs::path& cache, bool run) {
+// A run's folder in the cache, relative to it: l<level>_a<a/R>_ca<Ca>/{default,long}.
+std::string run_name(const Case& c, int level, bool long_run) {
   char name[64];
   std::snprintf(name, sizeof name, "l%d_a%g_ca%g/%s", level, c.size_ratio, c.ca,
                 long_run ? "long" : "default");
+  return name;
+}
+
+// The run from the cache, or run now (unless `run` is false); its summary, or null.
+nlohmann::json run_of(const std::string& program, const Case& c, int level, bool long_run,
+                      const fs::path& cache, bool run) {
+  const std::string name = run_name(c, level, long_run);
   const fs::path dir = cache / name;
-  const CaseRun cr{scene_of(c, level, long_run), dir, std::string("steady-check: ") + name,
+  const CaseRun cr{scene_of(c, level, long_run), dir, "steady-check: " + name,
                    level <= 4 ? 600.0 : 3600.0};
   if (has_summary(dir) && !foreign_case(cr).empty())
     throw InputError("study", "--cache: " + dir.string() + " holds another case (" +
@@ -67,27 +72,13 @@ nlohmann::json run_of(const std::string& program, const Case& c, int level, bool
   return read_summary(dir);
 }
 
-// L, L_a and v of the history row at time t (the last row at or before it).
+// L, L_a and v of the history.csv row at time t (the last row at or before it); its columns
+// are common::History::names: t, area, volume, length, axial_length, velocity, ...
 std::array<double, 3> history_at(const fs::path& csv, double t) {
-  std::ifstream in(csv);
-  std::string line;
-  std::vector<std::string> header;
+  const std::vector<std::vector<double>> h = read_csv_columns(csv, 6);
   std::array<double, 3> found{NAN, NAN, NAN};
-  while (std::getline(in, line)) {
-    if (line.empty() || line[0] == '#') continue;
-    std::vector<std::string> cells = split_list(line);
-    if (header.empty()) {
-      header = cells;
-      continue;
-    }
-    auto at = [&](const char* key) -> double {
-      for (std::size_t k = 0; k < header.size() && k < cells.size(); ++k)
-        if (header[k] == key) return std::stod(cells[k]);
-      return NAN;
-    };
-    if (at("t") > t + 1e-9) break;
-    found = {at("length"), at("axial_length"), at("velocity")};
-  }
+  for (std::size_t i = 0; i < h[0].size() && h[0][i] <= t + 1e-9; ++i)
+    found = {h[3][i], h[4][i], h[5][i]};
   return found;
 }
 
@@ -148,9 +139,7 @@ bool steady_check_study(const std::string& program, const WorkPrecisionRuns& run
       const bool run = !runs.cached_only && (!runs.quick || level <= 4);
       const nlohmann::json d = run_of(program, c, level, false, cache, run);
       const nlohmann::json l = run_of(program, c, level, true, cache, run);
-      char name[64];
-      std::snprintf(name, sizeof name, "l%d_a%g_ca%g/default", level, c.size_ratio, c.ca);
-      o << row(c, level, d, l, cache / name);
+      o << row(c, level, d, l, cache / run_name(c, level, false));
     }
   fs::create_directories(out);
   common::write_text_atomic(out / "steady_check.csv", o.str());
