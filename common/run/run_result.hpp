@@ -92,10 +92,11 @@ struct SteadyCheck {
   double rightmost = NAN;  // rightmost eigenvalue at the solution, V / ell (NaN: not computed)
   /// The fixed point's L, L_a and v relative to the state's: the change still to come.
   double change_length = NAN, change_axial_length = NAN, change_velocity = NAN;
-  double allowed_change = NAN;  // the largest |change| confirmed
-  std::string note;             // why not confirmed, or what confirmed it
-  double wall_seconds = 0;      // this check's own time
-  int attempts = 0;             // checks in the run, this one included
+  double allowed_change = NAN;   // the largest |change| confirmed
+  std::string note;              // why not confirmed, or what confirmed it
+  std::vector<double> solution;  // the fixed point, when the solve converged (not written)
+  double wall_seconds = 0;       // this check's own time
+  int attempts = 0;              // checks in the run, this one included
   /// The verdicts not confirmed before this one: their times and why.
   std::vector<double> rejected_at;
   std::vector<std::string> rejected_why;

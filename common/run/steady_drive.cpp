@@ -200,6 +200,7 @@ std::function<SteadyCheck(const std::vector<double>&, double)> steady_check(Dyna
     const SteadySolveResult s = solve_steady(m, y);
     c.residual = s.residual;
     c.rightmost = s.stability.rightmost;
+    if (s.converged) c.solution = s.state;
     const std::optional<SampleValues> a = m.sample(y.data());
     const std::optional<SampleValues> b = s.converged ? m.sample(s.state.data()) : std::nullopt;
     if (a && b) {
@@ -282,16 +283,17 @@ DriverResult solve_from_time_stepping(Dynamics& m, const Integration& how,
     control.progress("steady: " + failed + " from " + std::string(name) +
                      "; time stepping to the outcome by the run's criterion");
   DriverResult t = early ? drive(at, how, control, scene_to_json(s)) : d;
-  // A verdict the check confirmed is a state from which the solve converged: that solve,
-  // verified, is the answer (where the solve from the first-guess state stalled and the flow
-  // then left a plateau: docs/method.md 6.4).
+  // A verdict the check confirmed comes with the fixed point its solve converged to: that
+  // state, checked for stability and verified, is the answer (where the solve from the
+  // first-guess state stalled and the flow then left a plateau: docs/method.md 6.4). The solve
+  // from it is already converged; it is not done again.
   if (early && t.outcome == Outcome::Steady && t.steady_check && t.steady_check->confirmed) {
-    char confirmed[96];
+    char confirmed[112];
     std::snprintf(confirmed, sizeof confirmed,
-                  "the time-stepped state at t = %.3g (steady, confirmed)", t.time);
+                  "the fixed point of the check at the time-stepped state at t = %.3g", t.time);
     SteadySolveReport again;
     DriverResult r2 =
-        steady_drive(m, how, control, scene_to_json(s), t.state,
+        steady_drive(m, how, control, scene_to_json(s), t.steady_check->solution,
                      before + "after " + failed + " from " + name + ": " + confirmed, again, o);
     if (again.solve.converged && r2.outcome == Outcome::Steady) {
       report = std::move(again);
