@@ -3,6 +3,9 @@
 # steady solve's difference quotients see).
 add_executable(velocity_smoothness velocity_smoothness.cpp)
 target_link_libraries(velocity_smoothness PRIVATE capsule_threed)
+# shape_smoothness: kinks and jumps of the load and the velocity at the scale of Newton steps.
+add_executable(shape_smoothness shape_smoothness.cpp)
+target_link_libraries(shape_smoothness PRIVATE capsule_threed)
 # hmatrix_feasibility: the 3D single layer as a hierarchical matrix (hmat-oss, GPL-2+), built
 # only where Debian's libhmat-oss-dev is installed.
 find_package(HMAT QUIET)
