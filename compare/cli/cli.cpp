@@ -77,10 +77,11 @@ OutKind study_kind(const std::string& name) {
                             : name == "folds"        ? "folds.csv"
                             : name == "convergence"  ? "convergence.json"
                             : name == "steady-check" ? "steady_check.csv"
+                            : name == "coverage"     ? "coverage.csv"
                                                      : "work_precision.csv";
   // work-precision, steady-check: a killed study is resumed in its folder, whose runs/ it has
   // begun.
-  if (name == "work-precision" || name == "steady-check")
+  if (name == "work-precision" || name == "steady-check" || name == "coverage")
     return {"a study " + name + " folder", {table, "runs"}, {}};
   return {"a study " + name + " folder", {table}, {}};
 }

@@ -31,11 +31,8 @@ struct Quantity {
   std::string value, error;
 };
 
-// Default errors, for a user who measures from an image and gives none: one pixel for the
-// lengths of an image with 50 pixels across the half-width ell (the resolution of the paper's
-// section 4.4 images), half a pixel for a_app (the revolved profile averages the edge over the
-// whole contour), and 1 % for velocities.
-constexpr double kPixel = 0.02;
+// The errors assumed where none is given: infer.hpp, assumed_error.
+namespace ae = assumed_error;
 
 class InferCommand final : public Subcommand {
  public:
@@ -246,16 +243,17 @@ class InferCommand final : public Subcommand {
   bool json_ = false;
   std::vector<std::pair<std::string, double>> assumed_;  // error options filled in
   std::vector<Quantity> q_ = {
-      {"--length", "measured capsule length L / ell", 0.0, 10.0, kPixel, false, "", ""},
+      {"--length", "measured capsule length L / ell", 0.0, 10.0, ae::kLength, false, "", ""},
       {"--apparent-size", "apparent size a_app / ell (the yz profile revolved about the axis)", 0.0,
-       1.5, kPixel / 2, false, "", ""},
-      {"--axial-length", "measured axial length L_a / ell (on the axis)", 0.0, 10.0, kPixel, false,
-       "", ""},
-      {"--velocity-ratio", "measured v_O / V (capsule over mean flow velocity)", 0.0, 3.0, 0.01,
-       true, "", ""},
-      {"--velocity", "capsule velocity v_O, m/s", 0.0, 100.0, 0.01, true, "", ""},
+       1.5, ae::kApparentSize, false, "", ""},
+      {"--axial-length", "measured axial length L_a / ell (on the axis)", 0.0, 10.0, ae::kLength,
+       false, "", ""},
+      {"--velocity-ratio", "measured v_O / V (capsule over mean flow velocity)", 0.0, 3.0,
+       ae::kRelative, true, "", ""},
+      {"--velocity", "capsule velocity v_O, m/s", 0.0, 100.0, ae::kRelative, true, "", ""},
       {"--viscosity", "suspending-fluid viscosity mu, Pa s", 0.0, 1e4, 0.0, false, "", ""},
-      {"--mean-velocity", "mean flow velocity V in the pore, m/s", 0.0, 100.0, 0.01, true, "", ""}};
+      {"--mean-velocity", "mean flow velocity V in the pore, m/s", 0.0, 100.0, ae::kRelative, true,
+       "", ""}};
 };
 
 }  // namespace

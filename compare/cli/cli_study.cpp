@@ -10,6 +10,8 @@
 #include <algorithm>
 
 #include "compare/cli/cli.hpp"
+#include "compare/figures/gnuplot.hpp"
+#include "compare/inverse/coverage.hpp"
 #include "compare/studies/studies.hpp"
 
 namespace capsule::compare {
@@ -24,37 +26,57 @@ class StudyCommand final : public Subcommand {
         "where the methods fail: stability (eq. 2.17), film (thin-film limit), folds; "
         "convergence (3D against axisym under mesh refinement); work-precision (error "
         "against the cost of each model, level and membrane); steady-check (the checked steady "
-        "verdict against runs to t = 30 at small Ca)");
+        "verdict against runs to t = 30 at small Ca); coverage (how often the intervals of "
+        "infer hold the truth of off-grid runs)");
     app->add_option("NAME", name_,
-                    "stability | film | folds | convergence | work-precision | steady-check")
+                    "stability | film | folds | convergence | work-precision | steady-check | "
+                    "coverage")
         ->required()
         ->type_name("NAME");
     app->add_flag("--quick", quick_,
                   "coarse meshes only (minutes, not hours; work-precision: no axisymmetric "
-                  "level 5 and no 3D level 4 runs; steady-check: no level 5)");
+                  "level 5 and no 3D level 4 runs; steady-check: no level 5; coverage: 6 runs)");
     app->add_option("--out", out_, "output folder (default runs/<timestamp>-study-NAME)")
         ->type_name("FOLDER");
     app->add_flag("--cached", cached_,
-                  "work-precision, steady-check: run nothing, redraw from the runs in the cache");
-    app->add_option(
-           "--cache", cache_,
-           "work-precision, steady-check: the folder of its runs, finished ones reused (default "
-           "OUT/runs)")
+                  "work-precision, steady-check, coverage: run nothing, redraw from the runs in "
+                  "the cache");
+    app->add_option("--cache", cache_,
+                    "work-precision, steady-check, coverage: the folder of its runs, finished "
+                    "ones reused (default OUT/runs)")
         ->type_name("FOLDER");
+    app->add_option("--database", database_,
+                    "coverage: the database.csv of capsule sweep whose intervals are checked")
+        ->capture_default_str()
+        ->type_name("FILE");
+    app->add_option("--runs", runs_, "coverage: off-grid runs, 1..1000 (default 30; --quick 6)")
+        ->type_name("INTEGER");
+    app->add_option("--seed", seed_, "coverage: seed of the random cases and errors, 0..2^31")
+        ->capture_default_str()
+        ->type_name("INTEGER");
   }
 
   int execute() override {
-    const std::vector<std::string> names = {"stability",   "film",           "folds",
-                                            "convergence", "work-precision", "steady-check"};
+    const std::vector<std::string> names = {
+        "stability", "film", "folds", "convergence", "work-precision", "steady-check", "coverage"};
     if (std::find(names.begin(), names.end(), name_) == names.end())
       return input_error("study", "NAME: " + name_ +
                                       " is not allowed; allowed: stability, film, folds, "
-                                      "convergence, work-precision, steady-check");
-    const bool cached_runs = name_ == "work-precision" || name_ == "steady-check";
+                                      "convergence, work-precision, steady-check, coverage");
+    const bool cached_runs =
+        name_ == "work-precision" || name_ == "steady-check" || name_ == "coverage";
     if (!cached_runs && app->count("--cache") > 0)
       return input_error("study", "--cache: " + cache_ +
-                                      " is not allowed; allowed: only with work-precision or "
-                                      "steady-check");
+                                      " is not allowed; allowed: only with work-precision, "
+                                      "steady-check or coverage");
+    if (name_ != "coverage")
+      for (const char* flag : {"--database", "--runs", "--seed"})
+        if (app->count(flag) > 0)
+          return input_error("study", std::string(flag) + ": with " + name_ +
+                                          " is not allowed; allowed: only with coverage");
+    CoverageRuns coverage;
+    if (name_ == "coverage")
+      if (const int rc = coverage_options(coverage)) return rc;
     std::filesystem::path out;
     if (const std::string e =
             choose_out(*app, out_, default_out("study-" + name_), out, study_kind(name_));
@@ -64,10 +86,13 @@ class StudyCommand final : public Subcommand {
       const std::filesystem::path cache =
           cache_.empty() ? out / "runs" : std::filesystem::path(cache_);
       const bool wp = name_ == "work-precision";
-      if (const std::string e = out_problem(cache, wp ? &kWorkPrecisionCache : &kSteadyCheckCache);
-          !e.empty())
+      const OutKind* kind = wp                    ? &kWorkPrecisionCache
+                            : name_ == "coverage" ? &kCoverageCache
+                                                  : &kSteadyCheckCache;
+      if (const std::string e = out_problem(cache, kind); !e.empty())
         return input_error("study", "--cache" + e.substr(e.find(':')));
       return exit_status([&] {
+        if (name_ == "coverage") return coverage_study(program_, coverage, cache, out);
         return wp ? work_precision_study(program_, {quick_, cached_}, cache, out)
                   : steady_check_study(program_, {quick_, cached_}, cache, out);
       });
@@ -76,7 +101,29 @@ class StudyCommand final : public Subcommand {
   }
 
  private:
+  // The coverage study's options into c; 0, or the exit status of the refusal.
+  int coverage_options(CoverageRuns& c) const {
+    const auto runs = common::parse_int(runs_), seed = common::parse_int(seed_);
+    if (app->count("--runs") > 0 && (!runs || *runs < 1 || *runs > 1000))
+      return input_error("study",
+                         "--runs: " + runs_ + " is not allowed; allowed: an integer in 1..1000");
+    if (!seed || *seed < 0)
+      return input_error(
+          "study", "--seed: " + seed_ + " is not allowed; allowed: an integer in 0..2147483647");
+    if (!std::filesystem::is_regular_file(database_))
+      return input_error("study", "--database: " + database_ +
+                                      " is not allowed; allowed: an existing database.csv of "
+                                      "capsule sweep");
+    c.database = database_;
+    c.runs = app->count("--runs") > 0 ? *runs : quick_ ? 6 : 30;
+    c.seed = unsigned(*seed);
+    c.cached_only = cached_;
+    return 0;
+  }
+
   std::string program_, name_, out_, cache_;
+  std::string database_ = (data_dir() / "square_pore" / "database.csv").string();
+  std::string runs_ = "30", seed_ = "1";
   bool quick_ = false, cached_ = false;
 };
 

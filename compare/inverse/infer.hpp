@@ -112,6 +112,16 @@ class AxisymModel final : public ForwardModel {
   double seconds_ = 0.0;  // in the solves
 };
 
+/// The standard uncertainties `capsule infer` assumes where none is given, for a user who
+/// measures from an image: one pixel for the lengths of an image with 50 pixels across the
+/// half-width ell (the resolution of the paper's section 4.4 images), half a pixel for a_app
+/// (the revolved profile averages the edge over the whole contour), 1 % for velocities.
+namespace assumed_error {
+constexpr double kLength = 0.02;        // L, L_a, in ell
+constexpr double kApparentSize = 0.01;  // a_app, in ell
+constexpr double kRelative = 0.01;      // v_O, V, v_O / V, relative
+}  // namespace assumed_error
+
 struct Measured {
   double value = NAN;
   double error = 0;  // one standard uncertainty, same unit

@@ -162,47 +162,6 @@ double metric(const nlohmann::json& s, const char* name) {
   return json_number(s.is_object() ? s.value("metrics", nlohmann::json()) : nlohmann::json(), name);
 }
 
-// Metrics held though the shape criterion was never met: a plain membrane folded at the
-// mesh scale (hoop compression, section 5 of the paper) flutters there for ever, above the
-// shape tolerance, while L, L_a and v_O stand still. Such a case is charted like a steady
-// one, with its drift in the CSV. The bound, 3e-3, is a third of the 1 % at which a chart is
-// read; above it are fold-pattern jumps and creep near Ca_max.
-constexpr double kDriftWindow = 10.0;  // time units at the end of the run
-constexpr double kStationaryDrift = 3e-3;
-
-// The largest relative range of L, L_a and v_O over the last kDriftWindow of the run's
-// history.csv; NaN when the run is shorter or has no history.
-double metric_drift(const fs::path& dir) {
-  std::ifstream in(dir / "history.csv");
-  std::string line;
-  if (!std::getline(in, line)) return kNaN;
-  std::map<std::string, std::size_t> col;
-  {
-    const std::vector<std::string> header = split_csv_line(line);
-    for (std::size_t k = 0; k < header.size(); ++k) col[header[k]] = k;
-  }
-  const std::array<const char*, 3> names = {"length", "axial_length", "velocity"};
-  if (!col.count("t") ||
-      std::any_of(names.begin(), names.end(), [&](const char* n) { return !col.count(n); }))
-    return kNaN;
-  std::vector<std::array<double, 4>> rows;  // t and the three metrics
-  while (std::getline(in, line)) {
-    const std::vector<std::string> f = split_csv_line(line);
-    if (f.size() < col.size()) continue;
-    auto num = [&](const char* c) { return std::atof(f[col.at(c)].c_str()); };
-    rows.push_back({num("t"), num(names[0]), num(names[1]), num(names[2])});
-  }
-  if (rows.empty() || rows.back()[0] - rows.front()[0] < kDriftWindow) return kNaN;
-  double drift = 0;
-  for (int k = 1; k <= 3; ++k) {
-    double lo = INFINITY, hi = -INFINITY;
-    for (const auto& r : rows)
-      if (r[0] >= rows.back()[0] - kDriftWindow) lo = std::min(lo, r[k]), hi = std::max(hi, r[k]);
-    drift = std::max(drift, (hi - lo) / std::abs(rows.back()[k]));
-  }
-  return drift;
-}
-
 // A CSV field: numbers exactly (so that two collections of the same runs compare equal),
 // empty where a metric is missing (NaN reads back as missing in pandas and gnuplot).
 std::string field(double v) {
@@ -231,8 +190,7 @@ std::map<CaseState, int> collect(const std::vector<Case>& cases, const fs::path&
     const double length = metric(s, "length"), axial = metric(s, "axial_length");
     const auto& mesh = s.contains("mesh") ? s["mesh"] : nlohmann::json::object();
     const double drift = metric_drift(c.dir);
-    const bool stationary =
-        outcome == "steady" || (outcome == "time_limit" && drift < kStationaryDrift);
+    const bool stationary = charted_outcome(outcome, drift);
     db << exact_number(c.ratio) << ',' << exact_number(c.ca) << ',' << outcome << ','
        << (outcome == "steady" ? 1 : 0) << ',' << field(length) << ',' << field(axial) << ','
        << field(length - axial) << ',' << field(metric(s, "apparent_size_ratio")) << ','
@@ -378,6 +336,41 @@ void report(const common::Scene& base, const fs::path& out, const std::vector<do
 }
 
 }  // namespace
+
+double metric_drift(const fs::path& dir) {
+  std::ifstream in(dir / "history.csv");
+  std::string line;
+  if (!std::getline(in, line)) return kNaN;
+  std::map<std::string, std::size_t> col;
+  {
+    const std::vector<std::string> header = split_csv_line(line);
+    for (std::size_t k = 0; k < header.size(); ++k) col[header[k]] = k;
+  }
+  const std::array<const char*, 3> names = {"length", "axial_length", "velocity"};
+  if (!col.count("t") ||
+      std::any_of(names.begin(), names.end(), [&](const char* n) { return !col.count(n); }))
+    return kNaN;
+  std::vector<std::array<double, 4>> rows;  // t and the three metrics
+  while (std::getline(in, line)) {
+    const std::vector<std::string> f = split_csv_line(line);
+    if (f.size() < col.size()) continue;
+    auto num = [&](const char* c) { return std::atof(f[col.at(c)].c_str()); };
+    rows.push_back({num("t"), num(names[0]), num(names[1]), num(names[2])});
+  }
+  if (rows.empty() || rows.back()[0] - rows.front()[0] < kDriftWindow) return kNaN;
+  double drift = 0;
+  for (int k = 1; k <= 3; ++k) {
+    double lo = INFINITY, hi = -INFINITY;
+    for (const auto& r : rows)
+      if (r[0] >= rows.back()[0] - kDriftWindow) lo = std::min(lo, r[k]), hi = std::max(hi, r[k]);
+    drift = std::max(drift, (hi - lo) / std::abs(rows.back()[k]));
+  }
+  return drift;
+}
+
+bool charted_outcome(const std::string& outcome, double drift) {
+  return outcome == "steady" || (outcome == "time_limit" && drift < kStationaryDrift);
+}
 
 bool sweep_command(const std::string& program, const SweepOptions& o, const fs::path& out) {
   const common::Scene& base = o.base;

@@ -1,0 +1,250 @@
+// capsule study coverage: whether the intervals of `capsule infer` on a square-pore database
+// hold as often as they claim (issue 30 item 2). Runs of the database's own scene (model,
+// membrane, level, wall) at random (a/ell, Ca) off its grid are the known answers; each is
+// measured `draws` times with synthetic errors at the levels `infer` assumes by default
+// (infer.hpp, assumed_error), fed to infer() as the paper's section 4.4 feeds it (L, a_app,
+// v_O and mu), and the answer's a/ell, Ca and G_s are compared with the truth: the fraction
+// inside one and two of its standard uncertainties, against 0.683 and 0.954 for calibrated
+// Gaussian intervals. A run that the database would not chart (neither steady nor standing
+// still in its folds, sweep.hpp charted_outcome) is no known answer and is left out. Draw 0 of
+// each run is the truth itself with the same stated errors (not counted): the answer's own
+// bias, that of the database's interpolation and mesh.
+//
+// Writes coverage.csv (one row per draw) and coverage_summary.csv; runs kept in the cache
+// (finished ones reused, so that an interrupted study resumes, and `--cached` redraws).
+
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <fstream>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <random>
+#include <sstream>
+
+#include "common/run/io.hpp"
+#include "common/run/version.hpp"
+#include "compare/cases/case_runs.hpp"
+#include "compare/cases/jobs.hpp"
+#include "compare/cases/results.hpp"
+#include "compare/cases/scene_text.hpp"
+#include "compare/inverse/coverage.hpp"
+#include "compare/inverse/infer.hpp"
+#include "compare/sweep/database.hpp"
+#include "compare/sweep/sweep.hpp"
+
+namespace capsule::compare {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// The synthetic experiment's units: mu = 1 Pa s and V = 1 mm/s give G_s = mu V / Ca of
+// 0.007-0.2 N/m over the database (the paper's capsules: about 0.08 N/m).
+constexpr double kViscosity = 1.0, kMeanVelocity = 1e-3;
+
+// A uniform deviate in (0, 1) and a standard normal one from a 32-bit Mersenne twister, by
+// hand: the standard distributions are implementation-defined, and the study must draw the
+// same numbers on every machine.
+struct Draws {
+  explicit Draws(std::uint32_t seed) : g(seed) {}
+  double uniform() { return (double(g()) + 0.5) / 4294967296.0; }
+  double normal() {  // Box-Muller, one of the pair
+    return std::sqrt(-2.0 * std::log(uniform())) * std::cos(2.0 * M_PI * uniform());
+  }
+  std::mt19937 g;
+};
+
+// The database's scene, from its first row: every column `capsule sweep` writes that changes
+// the result (t_end is the sweep's, 30).
+common::Scene database_scene(const fs::path& file) {
+  std::ifstream in(file);
+  std::string header, first;
+  std::getline(in, header), std::getline(in, first);
+  const std::vector<std::string> names = split_csv_line(header), f = split_csv_line(first);
+  auto value = [&](const std::string& name) {
+    for (std::size_t k = 0; k < names.size() && k < f.size(); ++k)
+      if (names[k] == name) return f[k];
+    throw InputError("study", "--database: " + file.string() + " has no column " + name +
+                                  "; allowed: a database.csv of capsule sweep");
+  };
+  const auto model = common::parse_model(value("model"));
+  const auto pore = common::parse_pore(value("pore"));
+  const auto membrane = common::parse_membrane(value("membrane"));
+  const auto law = common::parse_law(value("law"));
+  if (!model || !pore || !membrane || !law)
+    throw InputError(
+        "study", "--database: " + file.string() + " names an unknown model, pore, membrane or law");
+  common::Scene s;
+  s.model = *model, s.pore = *pore, s.membrane = *membrane, s.law = *law;
+  s.skalak_c = std::atof(value("skalak_c").c_str());
+  s.mesh = std::atoi(value("mesh_level").c_str());
+  s.steady_solve = value("steady_solve") == "1";
+  s.t_end = 30.0;
+  s.quiet = true;
+  return s;
+}
+
+struct Point {
+  double a, ca;
+};
+
+// `runs` points drawn uniformly in a/ell and in log Ca over the database's domain, kept where
+// its interpolant answers (inside the charted rows: Ca up to each a/ell's last steady one),
+// rounded to 3 digits (the run's folder name and input).
+std::vector<Point> random_points(DatabaseModel& db, int runs, std::uint32_t seed) {
+  const std::array<double, 4> d = db.domain();  // a_lo, a_hi, ca_lo, ca_hi
+  Draws r(seed);
+  std::vector<Point> p;
+  while (int(p.size()) < runs) {
+    const double a = std::round(1e3 * (d[0] + (d[1] - d[0]) * r.uniform())) / 1e3;
+    const double lc = std::log(d[2]) + (std::log(d[3]) - std::log(d[2])) * r.uniform();
+    char ca_text[32];
+    std::snprintf(ca_text, sizeof ca_text, "%.3g", std::exp(lc));
+    const double ca = std::stod(ca_text);
+    if (db.at(a, ca)) p.push_back({a, ca});
+  }
+  return p;
+}
+
+std::string run_name(const Point& p) {
+  return "a" + exact_number(p.a) + "_ca" + exact_number(p.ca);
+}
+
+std::string cell(double v) {
+  if (!std::isfinite(v)) return "";
+  char b[32];
+  std::snprintf(b, sizeof b, "%.6g", v);
+  return b;
+}
+
+// The truth of one run: its metrics where the database would chart it, or nothing.
+struct Truth {
+  bool steady = false;
+  double length = NAN, apparent = NAN, velocity_ratio = NAN;
+};
+
+Truth truth_of(const nlohmann::json& s, const fs::path& dir) {
+  Truth t;
+  if (!s.is_object() || !charted_outcome(s.value("outcome", ""), metric_drift(dir))) return t;
+  const nlohmann::json m = s.value("metrics", nlohmann::json::object());
+  t.steady = true;
+  t.length = json_number(m, "length"), t.apparent = json_number(m, "apparent_size_ratio");
+  t.velocity_ratio = json_number(m, "velocity");
+  return t;
+}
+
+// One synthetic measurement of the truth t, as an experimentalist would give it with no error
+// options: L, a_app and v_O with infer's assumed errors, mu exact.
+// noise false: the truth itself, with the same errors.
+InferInput measure(const Truth& t, Draws& r, bool noise) {
+  InferInput in;
+  const double vo = t.velocity_ratio * kMeanVelocity;
+  auto z = [&] { return noise ? r.normal() : 0.0; };
+  in.metric[kLength] = {t.length + assumed_error::kLength * z(), assumed_error::kLength};
+  in.metric[kApparentSize] = {t.apparent + assumed_error::kApparentSize * z(),
+                              assumed_error::kApparentSize};
+  in.velocity = {vo * (1.0 + assumed_error::kRelative * z()), assumed_error::kRelative * vo};
+  in.viscosity = {kViscosity, 0.0};
+  return in;
+}
+
+// |answer - truth| in units of the answer's standard uncertainty.
+double z_score(double answer, double error, double truth) {
+  return error > 0.0 ? std::abs(answer - truth) / error : NAN;
+}
+
+struct Tally {
+  int answered = 0, draws = 0;
+  std::array<int, 3> within1{}, within2{};  // a/ell, Ca, G_s
+};
+
+void summary(const Tally& t, const fs::path& out) {
+  std::ostringstream o;
+  o << "quantity,draws,answered,within_1_sigma,within_2_sigma\n";
+  const char* names[] = {"size_ratio", "ca", "shear_modulus"};
+  std::printf("%-14s %7s %9s %9s %9s\n", "quantity", "draws", "answered", "1 sigma", "2 sigma");
+  for (int q = 0; q < 3; ++q) {
+    const double f1 = double(t.within1[q]) / t.draws, f2 = double(t.within2[q]) / t.draws;
+    o << names[q] << ',' << t.draws << ',' << t.answered << ',' << cell(f1) << ',' << cell(f2)
+      << '\n';
+    std::printf("%-14s %7d %9d %9.3f %9.3f\n", names[q], t.draws, t.answered, f1, f2);
+  }
+  common::write_text_atomic(out / "coverage_summary.csv", o.str());
+}
+
+}  // namespace
+
+bool coverage_study(const std::string& program, const CoverageRuns& c, const fs::path& cache,
+                    const fs::path& out) {
+  DatabaseModel db(c.database);
+  const common::Scene base = database_scene(c.database);
+  const std::vector<Point> points = random_points(db, c.runs, c.seed);
+  // The cache's record of what it holds (and its marker for --cache).
+  fs::create_directories(cache);
+  {
+    nlohmann::json j = {{"database", c.database.string()},
+                        {"seed", c.seed},
+                        {"version", common::version_string()},
+                        {"scene", nlohmann::json::parse(common::scene_to_json(base))}};
+    for (const Point& p : points) j["cases"].push_back({p.a, p.ca});
+    common::write_text_atomic(cache / "coverage.json", j.dump(2) + "\n");
+  }
+  std::vector<std::function<nlohmann::json()>> jobs;
+  for (const Point& p : points)
+    jobs.push_back([&, p] {
+      common::Scene s = base;
+      s.size_ratio = p.a, s.ca = p.ca;
+      const CaseRun cr{s, cache / run_name(p), "coverage: " + run_name(p), 3600.0};
+      const fs::path dir = cache / run_name(p);
+      if (has_summary(dir) && !foreign_case(cr).empty())
+        throw InputError("study", "--cache: " + dir.string() + " holds another case (" +
+                                      foreign_case(cr) + "); remove it to rerun");
+      if (!has_summary(dir) && !c.cached_only && run_case(program, cr, false)) {
+        std::error_code ec;
+        for (const char* f : {"result.h5", ".lock", "status.json"}) fs::remove(dir / f, ec);
+      }
+      return read_summary(dir);
+    });
+  const std::vector<nlohmann::json> runs = run_jobs(jobs, c.jobs);
+  std::ostringstream o;
+  o << "size_ratio,ca,draw,status,size_ratio_answer,size_ratio_error,ca_answer,ca_error,"
+       "shear_modulus,shear_modulus_answer,shear_modulus_error,z_size_ratio,z_ca,"
+       "z_shear_modulus\n";
+  Tally tally;
+  Draws noise(c.seed + 1);
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    const Truth t = truth_of(runs[k], cache / run_name(points[k]));
+    if (!t.steady) {
+      o << points[k].a << ',' << points[k].ca << ",,not_steady" << std::string(10, ',') << '\n';
+      continue;
+    }
+    const double gs = kViscosity * kMeanVelocity / points[k].ca;
+    for (int d = 0; d <= c.draws; ++d) {
+      const InferResult r = infer(db, measure(t, noise, d > 0));
+      const std::array<double, 3> z = {z_score(r.a, r.a_error, points[k].a),
+                                       z_score(r.ca, r.ca_error, points[k].ca),
+                                       z_score(r.shear_modulus, r.shear_modulus_error, gs)};
+      o << points[k].a << ',' << points[k].ca << ',' << d << ',' << r.status << ',' << cell(r.a)
+        << ',' << cell(r.a_error) << ',' << cell(r.ca) << ',' << cell(r.ca_error) << ',' << cell(gs)
+        << ',' << cell(r.shear_modulus) << ',' << cell(r.shear_modulus_error) << ',' << cell(z[0])
+        << ',' << cell(z[1]) << ',' << cell(z[2]) << '\n';
+      if (d == 0) continue;
+      ++tally.draws;
+      if (r.status == "ok") ++tally.answered;
+      for (int q = 0; q < 3; ++q) {
+        const bool ok = r.status == "ok" && std::isfinite(z[q]);
+        tally.within1[q] += ok && z[q] <= 1.0;
+        tally.within2[q] += ok && z[q] <= 2.0;
+      }
+    }
+  }
+  fs::create_directories(out);
+  common::write_text_atomic(out / "coverage.csv", o.str());
+  summary(tally, out);
+  std::printf("wrote %s and coverage_summary.csv\n", (out / "coverage.csv").string().c_str());
+  return true;
+}
+
+}  // namespace capsule::compare
