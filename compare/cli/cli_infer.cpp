@@ -5,6 +5,7 @@
 //                 --viscosity 1 --length-error 0.02 --apparent-size-error 0.01
 //   capsule infer --pore circle --length 2.36 --apparent-size 1.0 --json
 
+#include <cmath>
 #include <cstdio>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -185,6 +186,20 @@ class InferCommand final : public Subcommand {
     return 0;
   }
 
+  // A value, its error and, where infer gives them, its 68 % and 95 % intervals.
+  static nlohmann::json quantity(double value, double error, const std::array<double, 4>& iv) {
+    nlohmann::json q = {{"value", value}, {"error", error}};
+    if (std::isfinite(iv[0])) q["interval_68"] = {iv[0], iv[1]}, q["interval_95"] = {iv[2], iv[3]};
+    return q;
+  }
+  static std::string intervals(const std::array<double, 4>& iv) {
+    if (!std::isfinite(iv[0])) return "";
+    char b[96];
+    std::snprintf(b, sizeof b, "   (68 %%: %.4g to %.4g; 95 %%: %.4g to %.4g)", iv[0], iv[1], iv[2],
+                  iv[3]);
+    return b;
+  }
+
   void print(const InferResult& r, const InferInput& in) const {
     if (json_) {
       nlohmann::json j = {{"status", r.status},
@@ -196,12 +211,15 @@ class InferCommand final : public Subcommand {
       for (const auto& [flag, e] : assumed_) assumed[flag] = e;
       j["assumed_errors"] = assumed;
       if (r.status == "ok") {
-        j["size_ratio"] = {{"value", r.a}, {"error", r.a_error}};
-        j["ca"] = {{"value", r.ca}, {"error", r.ca_error}};
+        j["size_ratio"] = quantity(r.a, r.a_error, r.a_interval);
+        j["ca"] = quantity(r.ca, r.ca_error, r.ca_interval);
         j["velocity_ratio"] = {{"value", r.velocity_ratio}, {"error", r.velocity_ratio_error}};
-        if (r.shear_modulus == r.shear_modulus)
-          j["shear_modulus"] = {
-              {"value", r.shear_modulus}, {"error", r.shear_modulus_error}, {"unit", "N/m"}};
+        if (r.shear_modulus == r.shear_modulus) {
+          j["shear_modulus"] =
+              quantity(r.shear_modulus, r.shear_modulus_error, r.shear_modulus_interval);
+          j["shear_modulus"]["unit"] = "N/m";
+        }
+        j["interval_method"] = r.interval_method;
         j["misfit"] = r.misfit;
         j["fitted"] = {{"length", r.fitted[kLength]},
                        {"apparent_size_ratio", r.fitted[kApparentSize]},
@@ -229,11 +247,18 @@ class InferCommand final : public Subcommand {
       std::printf("no answer (%s): %s\n", r.status.c_str(), r.message.c_str());
       return;
     }
-    std::printf("a/ell   = %.4f +- %.4f\nCa      = %.4f +- %.4f\nv_O / V = %.4f +- %.4f\n", r.a,
-                r.a_error, r.ca, r.ca_error, r.velocity_ratio, r.velocity_ratio_error);
+    const bool posterior = r.interval_method == "posterior";
+    std::printf("a/ell   = %.4f +- %.4f%s\nCa      = %.4f +- %.4f%s\n", r.a, r.a_error,
+                intervals(r.a_interval).c_str(), r.ca, r.ca_error,
+                intervals(r.ca_interval).c_str());
+    std::printf("v_O / V = %.4f +- %.4f\n", r.velocity_ratio, r.velocity_ratio_error);
     if (r.shear_modulus == r.shear_modulus)
-      std::printf("G_s     = %.4f +- %.4f N/m\n", r.shear_modulus, r.shear_modulus_error);
-    std::printf("(+- one standard uncertainty, from the measurement errors%s; %s)\n",
+      std::printf("G_s     = %.4f +- %.4f N/m%s\n", r.shear_modulus, r.shear_modulus_error,
+                  intervals(r.shear_modulus_interval).c_str());
+    std::printf("(%s, from the measurement errors%s; %s)\n",
+                posterior ? "the best fit; +- half its 68 % interval, and the intervals of the "
+                            "posterior over the database"
+                          : "+- one standard uncertainty",
                 pore_ == "square" ? " and the database's interpolation error" : "",
                 r.message.c_str());
     (void)in;

@@ -12,6 +12,7 @@
 #include <stdexcept>
 
 #include "axisym/run.hpp"
+#include "compare/inverse/posterior.hpp"
 #include "compare/sweep/database.hpp"
 
 namespace capsule::compare {
@@ -322,6 +323,50 @@ void velocity_and_modulus(ForwardModel& model, const InferInput& in, const std::
 
 namespace {
 
+// The posterior's intervals (posterior.hpp) of a fast model into res: a/ell and Ca now, G_s
+// (when measured velocities give it) after velocity_and_modulus; the errors become half the
+// 68 % intervals.
+GridPosterior posterior_intervals(const Fit& fit, const InferInput& in, InferResult& res) {
+  const bool modulus = in.viscosity.given() && (in.velocity.given() || in.mean_velocity.given());
+  const bool measured_v = in.mean_velocity.given();
+  auto ln_gs = [&](double ratio, double ca) {
+    if (!modulus) return 0.0;
+    return measured_v ? std::log(in.viscosity.value * in.mean_velocity.value / ca)
+                      : std::log(in.viscosity.value * in.velocity.value / (ratio * ca));
+  };
+  const PosteriorPoint f = [&](double a, double ln_ca) -> std::optional<std::array<double, 2>> {
+    const double ca = std::exp(ln_ca);
+    const auto r = fit.residual(a, ca, fit.model);
+    const auto m = fit.model.at(a, ca);
+    if (!r || !m) return std::nullopt;
+    return std::array<double, 2>{r->squaredNorm(), ln_gs((*m)[kVelocityRatio], ca)};
+  };
+  // The spread of ln G_s at a point: mu's, v_O's or V's, and the model's error of v_O / V.
+  double s2 = modulus ? std::pow(in.viscosity.error / in.viscosity.value, 2) : 0.0;
+  if (modulus && measured_v) s2 += std::pow(in.mean_velocity.error / in.mean_velocity.value, 2);
+  if (modulus && !measured_v && res.velocity_ratio > 0)
+    s2 += std::pow(in.velocity.error / in.velocity.value, 2) +
+          std::pow(fit.model.model_error(res.a, res.ca)[kVelocityRatio] / res.velocity_ratio, 2);
+  const std::array<double, 4> box{fit.d[0], fit.d[1], std::log(fit.d[2]), std::log(fit.d[3])};
+  const GridPosterior g = grid_posterior(f, box, std::sqrt(s2));
+  if (!g.valid) return g;
+  res.interval_method = "posterior";
+  res.a_interval = {g.a.lo1, g.a.hi1, g.a.lo2, g.a.hi2};
+  res.ca_interval = {std::exp(g.ln_ca.lo1), std::exp(g.ln_ca.hi1), std::exp(g.ln_ca.lo2),
+                     std::exp(g.ln_ca.hi2)};
+  res.a_error = 0.5 * (g.a.hi1 - g.a.lo1);
+  res.ca_error = 0.5 * (res.ca_interval[1] - res.ca_interval[0]);
+  return g;
+}
+
+// G_s's interval from the posterior into res (after velocity_and_modulus set G_s).
+void modulus_interval(const GridPosterior& g, InferResult& res) {
+  if (!g.valid || !std::isfinite(res.shear_modulus)) return;
+  res.shear_modulus_interval = {std::exp(g.ln_gs.lo1), std::exp(g.ln_gs.hi1), std::exp(g.ln_gs.lo2),
+                                std::exp(g.ln_gs.hi2)};
+  res.shear_modulus_error = 0.5 * (res.shear_modulus_interval[1] - res.shear_modulus_interval[0]);
+}
+
 // (J^T J)^-1 of the weighted residuals' Jacobian J, infinite where J is missing or singular;
 // smin: J's smallest singular value (0 without J).
 Eigen::Matrix2d covariance(const Eigen::MatrixXd& J, bool have_j, double& smin) {
@@ -342,7 +387,7 @@ bool budget_spent(const ForwardModel& model, InferResult& res) {
 
 }  // namespace
 
-InferResult infer(ForwardModel& model, const InferInput& in) {
+InferResult infer(ForwardModel& model, const InferInput& in, IntervalMethod method) {
   InferResult res;
   res.model = model.name();
   const std::array<double, 4> d = model.domain();
@@ -379,6 +424,10 @@ InferResult infer(ForwardModel& model, const InferInput& in) {
   const Eigen::Matrix2d C = covariance(J, have_j, smin);
   res.a_error = std::sqrt(C(0, 0));
   res.ca_error = ca * std::sqrt(C(1, 1));
+  res.interval_method = "linear propagation";
+  const GridPosterior posterior = model.answers_fast() && method == IntervalMethod::Automatic
+                                      ? posterior_intervals(fit, in, res)
+                                      : GridPosterior{};
   const bool on_edge =
       a <= d[0] + 1e-9 || a >= d[1] - 1e-9 || ca <= d[2] * (1 + 1e-9) || ca >= d[3] * (1 - 1e-9);
   char msg[400];
@@ -414,6 +463,7 @@ InferResult infer(ForwardModel& model, const InferInput& in) {
     return res;
   }
   velocity_and_modulus(model, in, d, C, res);
+  modulus_interval(posterior, res);
   res.evaluations = model.evaluations();
   res.status = "ok";
   std::snprintf(msg, sizeof msg, "fitted %zu measurement(s) with %.2f standard errors (RMS)",

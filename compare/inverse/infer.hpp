@@ -46,6 +46,9 @@ class ForwardModel {
   /// The model the first search evaluates (a database standing in for a solved model).
   virtual ForwardModel& search_model() { return *this; }
   virtual int evaluations() const = 0;
+  /// Whether the model answers in microseconds (a database): the intervals then come from the
+  /// posterior on a grid (posterior.hpp), not from linear propagation.
+  virtual bool answers_fast() const { return false; }
   /// Why the model stopped answering (its budget of solves ran out), or empty.
   virtual std::string exhausted() const { return {}; }
 };
@@ -62,6 +65,7 @@ class DatabaseModel final : public ForwardModel {
   std::string name() const override;
   std::vector<std::array<double, 2>> search_points() const override;
   int evaluations() const override { return evaluations_; }
+  bool answers_fast() const override { return true; }
   /// The largest leave-one-out error of each metric over the grid (each point predicted
   /// without itself and without its a/ell).
   const MetricVector& interpolation_error() const { return loo_; }
@@ -141,12 +145,23 @@ struct InferResult {
   double a = NAN, a_error = NAN, ca = NAN, ca_error = NAN;
   double velocity_ratio = NAN, velocity_ratio_error = NAN;  // v_O / V of the model
   double shear_modulus = NAN, shear_modulus_error = NAN;    // G_s, N/m
+  /// How the errors were found: "posterior" (a fast model: the errors are half the 68 %
+  /// intervals below) or "linear propagation" ((J^T J)^-1 at the answer, intervals empty).
+  std::string interval_method;
+  /// Equal-tailed intervals: 68.27 % in [0], [1], 95.45 % in [2], [3] (NaN: none).
+  std::array<double, 4> a_interval{NAN, NAN, NAN, NAN}, ca_interval{NAN, NAN, NAN, NAN},
+      shear_modulus_interval{NAN, NAN, NAN, NAN};
   double misfit = NAN;  // RMS of the weighted residuals at the answer
   MetricVector fitted{};
   int evaluations = 0;
   std::string model;
 };
 
-InferResult infer(ForwardModel& model, const InferInput& in);
+/// How infer finds its intervals: the posterior where the model answers fast, else linear
+/// propagation (Automatic); or linear propagation always (for the coverage study's comparison).
+enum class IntervalMethod { Automatic, Linear };
+
+InferResult infer(ForwardModel& model, const InferInput& in,
+                  IntervalMethod method = IntervalMethod::Automatic);
 
 }  // namespace capsule::compare

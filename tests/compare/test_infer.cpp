@@ -8,8 +8,10 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <random>
 
 #include "compare/inverse/infer.hpp"
+#include "compare/inverse/posterior.hpp"
 
 namespace fs = std::filesystem;
 using namespace capsule::compare;
@@ -142,4 +144,81 @@ TEST(Infer, AnswerOnTheLastSteadyCaOfItsRows) {
   ASSERT_EQ(r.status, "ok") << r.message;
   EXPECT_NEAR(r.a, 1.05, 2e-3);
   EXPECT_NEAR(r.ca, 0.06, 0.02 * 0.06);
+}
+
+TEST(Posterior, IntervalsOfAGaussianAreItsSigmas) {
+  // chi^2 of a Gaussian in (a, ln Ca), correlated: the marginal intervals are the means +- one
+  // and two standard deviations; ln G_s = -ln Ca + const with its own spread s adds in
+  // quadrature.
+  const double a0 = 0.9, c0 = std::log(0.03), sa = 0.01, sc = 0.15, rho = 0.6, s = 0.1;
+  const PosteriorPoint f = [&](double a, double c) -> std::optional<std::array<double, 2>> {
+    const double x = (a - a0) / sa, y = (c - c0) / sc;
+    return std::array<double, 2>{(x * x - 2 * rho * x * y + y * y) / (1 - rho * rho), -c};
+  };
+  const GridPosterior g = grid_posterior(f, {0.7, 1.15, std::log(0.005), std::log(0.15)}, s);
+  ASSERT_TRUE(g.valid);
+  EXPECT_NEAR(g.a.lo1, a0 - sa, 0.02 * sa);
+  EXPECT_NEAR(g.a.hi2, a0 + 2 * sa, 0.03 * sa);
+  EXPECT_NEAR(g.ln_ca.hi1 - g.ln_ca.lo1, 2 * sc, 0.02 * sc);
+  EXPECT_NEAR(g.ln_gs.hi1 - g.ln_gs.lo1, 2 * std::hypot(sc, s), 0.03 * sc);
+  EXPECT_NEAR(0.5 * (g.ln_gs.lo2 + g.ln_gs.hi2), -c0, 0.01 * sc);
+}
+
+namespace {
+
+// Deterministic deviates for the coverage test (the standard distributions differ by library).
+struct Deviates {
+  std::mt19937 g{20261221};
+  double uniform() { return (double(g()) + 0.5) / 4294967296.0; }
+  double normal() { return std::sqrt(-2.0 * std::log(uniform())) * std::cos(2 * M_PI * uniform()); }
+};
+
+// Like the charts where Ca is hard to read: L grows with sqrt(Ca), so at small Ca it barely
+// changes (the likelihood in ln Ca is long and skewed there), and a_app falls with Ca.
+MetricVector curved(double a, double ca) {
+  const double L = 2.0 * a + 1.2 * a * std::sqrt(ca);
+  return {L, a * (1.0 - 0.6 * ca), L - 0.5 * ca, 1.1 + 0.2 * a + 1.5 * ca};
+}
+
+}  // namespace
+
+TEST(Infer, PosteriorIntervalsCoverTheTruthAsOftenAsTheyClaim) {
+  // Truths drawn from the prior (uniform in a/ell and ln Ca over the database), measured with
+  // Gaussian errors: calibrated intervals hold them 68.3 % and 95.4 % of the time whatever the
+  // shape of the likelihood; linear propagation at the best point does not where it is skewed.
+  DatabaseModel db = database("infer_db_cover", curved);
+  Deviates r;
+  const int n = 120;
+  int in1[3] = {}, in2[3] = {}, answered = 0;
+  for (int k = 0; k < n; ++k) {
+    const double a = 0.72 + 0.46 * r.uniform();
+    const double ca = 0.006 * std::pow(0.09 / 0.006, r.uniform());
+    const MetricVector m = curved(a, ca);
+    InferInput in = measured({m[kLength] + 0.02 * r.normal(), m[kApparentSize] + 0.01 * r.normal()},
+                             0.02, 0.01);
+    const double vo = m[kVelocityRatio] * 1e-3;
+    in.velocity = {vo * (1 + 0.01 * r.normal()), 0.01 * vo};
+    in.viscosity = {1.0, 0.0};
+    const InferResult res = infer(db, in);
+    if (res.status != "ok" && res.status != "ill_posed") continue;
+    ++answered;
+    ASSERT_EQ(res.interval_method, "posterior");
+    const std::array<const std::array<double, 4>*, 3> iv = {&res.a_interval, &res.ca_interval,
+                                                            &res.shear_modulus_interval};
+    const double truth[3] = {a, ca, 1e-3 / ca};
+    for (int q = 0; q < 3; ++q) {
+      in1[q] += (*iv[q])[0] <= truth[q] && truth[q] <= (*iv[q])[1];
+      in2[q] += (*iv[q])[2] <= truth[q] && truth[q] <= (*iv[q])[3];
+    }
+  }
+  ASSERT_GE(answered, n * 9 / 10);
+  // Binomial spread of a fraction over 120 draws: 0.043 at 0.683, 0.019 at 0.954. The
+  // database's interpolation error, which widens every interval a little, lifts the fractions
+  // (measured 0.68, 0.77, 0.78 and 0.99, 0.98, 0.97 for a/ell, Ca, G_s); linear propagation on
+  // the same draws held G_s inside its two-sigma interval 86 % of the time.
+  for (int q = 0; q < 3; ++q) {
+    EXPECT_GE(double(in1[q]) / answered, 0.60) << "quantity " << q;
+    EXPECT_LE(double(in1[q]) / answered, 0.82) << "quantity " << q;
+    EXPECT_GE(double(in2[q]) / answered, 0.91) << "quantity " << q;
+  }
 }
