@@ -8,6 +8,7 @@
 
 #include "compare/cli/cli.hpp"
 #include "compare/figures/gnuplot.hpp"
+#include "compare/inverse/coverage.hpp"
 #include "compare/studies/studies.hpp"
 
 namespace capsule::compare {
@@ -28,6 +29,10 @@ class ReportCommand final : public Subcommand {
     app->add_option("--steady-check-cache", steady_cache_,
                     "folder of the steady-check runs, finished ones reused (default "
                     "data/steady_check of the data folder)")
+        ->type_name("FOLDER");
+    app->add_option("--coverage-cache", coverage_cache_,
+                    "folder of the coverage study's runs (default data/coverage of the data "
+                    "folder; its table is redrawn from them, nothing is run)")
         ->type_name("FOLDER");
     app->add_flag("--quick", runs_.quick,
                   "no axisymmetric level-5 and no 3D level-4 runs (the cached ones are used), the "
@@ -55,11 +60,29 @@ class ReportCommand final : public Subcommand {
         steady_cache_.empty() ? data_dir() / "steady_check" : std::filesystem::path(steady_cache_);
     if (const std::string e = out_problem(steady, &kSteadyCheckCache); !e.empty())
       return input_error("report", "--steady-check-cache" + e.substr(e.find(':')));
-    return exit_status([&] { return report_command(program_, runs_, cache, steady, out); });
+    if (app->count("--coverage-cache") > 0 && coverage_cache_.empty())
+      return input_error("report", "--coverage-cache: \"\" is not allowed; allowed: a folder name");
+    const std::filesystem::path coverage =
+        coverage_cache_.empty() ? data_dir() / "coverage" : std::filesystem::path(coverage_cache_);
+    if (const std::string e = out_problem(coverage, &kCoverageCache); !e.empty())
+      return input_error("report", "--coverage-cache" + e.substr(e.find(':')));
+    // The coverage table, redrawn from its cached runs (they take an hour): none without them.
+    std::vector<std::function<std::string()>> sections;
+    if (std::filesystem::exists(coverage / "coverage.json"))
+      sections.push_back([this, coverage, out] {
+        CoverageRuns c;
+        c.database = data_dir() / "square_pore" / "database.csv";
+        c.cached_only = true;
+        if (!coverage_study(program_, c, coverage, out)) return std::string();
+        return coverage_section(out, "capsule study coverage --cached --cache " +
+                                         coverage.string() + " --out " + out.string());
+      });
+    return exit_status(
+        [&] { return report_command(program_, runs_, cache, steady, out, sections); });
   }
 
  private:
-  std::string program_, out_, cache_, steady_cache_;
+  std::string program_, out_, cache_, steady_cache_, coverage_cache_;
   WorkPrecisionRuns runs_;
 };
 

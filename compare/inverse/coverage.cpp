@@ -29,6 +29,7 @@
 #include "compare/cases/jobs.hpp"
 #include "compare/cases/results.hpp"
 #include "compare/cases/scene_text.hpp"
+#include "compare/figures/gnuplot.hpp"
 #include "compare/inverse/coverage.hpp"
 #include "compare/inverse/infer.hpp"
 #include "compare/sweep/database.hpp"
@@ -155,23 +156,98 @@ double z_score(double answer, double error, double truth) {
   return error > 0.0 ? std::abs(answer - truth) / error : NAN;
 }
 
+// Whether the truth lies in the answer's 68 % (k = 1) or 95 % (k = 2) interval: the
+// posterior's where infer gives one, else answer +- k errors (linear propagation).
+bool covered(const std::array<double, 4>& interval, double answer, double error, double truth,
+             int k) {
+  if (std::isfinite(interval[0]))
+    return k == 1 ? interval[0] <= truth && truth <= interval[1]
+                  : interval[2] <= truth && truth <= interval[3];
+  return z_score(answer, error, truth) <= k;
+}
+
+// How often one method's intervals held the truth, over the draws it answered ("ok").
 struct Tally {
   int answered = 0, draws = 0;
   std::array<int, 3> within1{}, within2{};  // a/ell, Ca, G_s
+  void add(const InferResult& r, const std::array<double, 3>& truth) {
+    ++draws;
+    if (r.status != "ok") return;
+    ++answered;
+    const std::array<const std::array<double, 4>*, 3> iv = {&r.a_interval, &r.ca_interval,
+                                                            &r.shear_modulus_interval};
+    const std::array<double, 3> answer = {r.a, r.ca, r.shear_modulus},
+                                error = {r.a_error, r.ca_error, r.shear_modulus_error};
+    for (int q = 0; q < 3; ++q) {
+      within1[q] += covered(*iv[q], answer[q], error[q], truth[q], 1);
+      within2[q] += covered(*iv[q], answer[q], error[q], truth[q], 2);
+    }
+  }
 };
 
-void summary(const Tally& t, const fs::path& out) {
+// One row of coverage.csv: the draw's answer against the truth.
+std::string draw_row(const Point& p, int d, const InferResult& r, double gs) {
   std::ostringstream o;
-  o << "quantity,draws,answered,within_1_sigma,within_2_sigma\n";
-  const char* names[] = {"size_ratio", "ca", "shear_modulus"};
-  std::printf("%-14s %7s %9s %9s %9s\n", "quantity", "draws", "answered", "1 sigma", "2 sigma");
-  for (int q = 0; q < 3; ++q) {
-    const double f1 = double(t.within1[q]) / t.draws, f2 = double(t.within2[q]) / t.draws;
-    o << names[q] << ',' << t.draws << ',' << t.answered << ',' << cell(f1) << ',' << cell(f2)
-      << '\n';
-    std::printf("%-14s %7d %9d %9.3f %9.3f\n", names[q], t.draws, t.answered, f1, f2);
-  }
+  o << p.a << ',' << p.ca << ',' << d << ',' << r.status << ',' << cell(r.a) << ','
+    << cell(r.a_error) << ',' << cell(r.ca) << ',' << cell(r.ca_error) << ',' << cell(gs) << ','
+    << cell(r.shear_modulus) << ',' << cell(r.shear_modulus_error) << ','
+    << cell(z_score(r.a, r.a_error, p.a)) << ',' << cell(z_score(r.ca, r.ca_error, p.ca)) << ','
+    << cell(z_score(r.shear_modulus, r.shear_modulus_error, gs));
+  for (const auto* iv : {&r.a_interval, &r.ca_interval, &r.shear_modulus_interval})
+    o << ',' << cell((*iv)[0]) << ',' << cell((*iv)[1]);
+  return o.str() + '\n';
+}
+
+const char* const kQuantities[] = {"size_ratio", "ca", "shear_modulus"};
+
+// A CSV file as rows of fields (the header first); empty when it cannot be read.
+std::vector<std::vector<std::string>> csv_rows(const fs::path& file) {
+  std::ifstream in(file);
+  std::vector<std::vector<std::string>> rows;
+  for (std::string line; std::getline(in, line);) rows.push_back(split_csv_line(line));
+  return rows;
+}
+
+void summary(const std::array<Tally, 2>& t, const fs::path& out) {
+  std::ostringstream o;
+  o << "method,quantity,draws,answered,within_1_sigma,within_2_sigma\n";
+  std::printf("%-20s %-14s %6s %9s %8s %8s\n", "intervals", "quantity", "draws", "answered",
+              "1 sigma", "2 sigma");
+  const char* methods[] = {"posterior", "linear propagation"};
+  for (int m = 0; m < 2; ++m)
+    for (int q = 0; q < 3; ++q) {
+      const double f1 = double(t[m].within1[q]) / t[m].answered;
+      const double f2 = double(t[m].within2[q]) / t[m].answered;
+      o << methods[m] << ',' << kQuantities[q] << ',' << t[m].draws << ',' << t[m].answered << ','
+        << cell(f1) << ',' << cell(f2) << '\n';
+      std::printf("%-20s %-14s %6d %9d %8.3f %8.3f\n", methods[m], kQuantities[q], t[m].draws,
+                  t[m].answered, f1, f2);
+    }
   common::write_text_atomic(out / "coverage_summary.csv", o.str());
+}
+
+// The runs of the points, from the cache or run now (c.jobs at once); their summaries.
+std::vector<nlohmann::json> run_points(const std::string& program, const CoverageRuns& c,
+                                       const common::Scene& base, const std::vector<Point>& points,
+                                       const fs::path& cache) {
+  std::vector<std::function<nlohmann::json()>> jobs;
+  for (const Point& p : points)
+    jobs.push_back([&, p] {
+      common::Scene s = base;
+      s.size_ratio = p.a, s.ca = p.ca;
+      const fs::path dir = cache / run_name(p);
+      const CaseRun cr{s, dir, "coverage: " + run_name(p), 3600.0};
+      if (has_summary(dir) && !foreign_case(cr).empty())
+        throw InputError("study", "--cache: " + dir.string() + " holds another case (" +
+                                      foreign_case(cr) + "); remove it to rerun");
+      if (!has_summary(dir) && !c.cached_only && run_case(program, cr, false)) {
+        std::error_code ec;
+        for (const char* f : {"result.h5", "result.xmf", ".lock", "status.json"})
+          fs::remove(dir / f, ec);
+      }
+      return read_summary(dir);
+    });
+  return run_jobs(jobs, c.jobs);
 }
 
 }  // namespace
@@ -181,70 +257,101 @@ bool coverage_study(const std::string& program, const CoverageRuns& c, const fs:
   DatabaseModel db(c.database);
   const common::Scene base = database_scene(c.database);
   const std::vector<Point> points = random_points(db, c.runs, c.seed);
-  // The cache's record of what it holds (and its marker for --cache).
+  // The cache's record of what it holds (and its marker for --cache), written when runs may be
+  // added; each run's own summary.json says which capsule made it.
   fs::create_directories(cache);
-  {
+  if (!c.cached_only) {
     nlohmann::json j = {{"database", c.database.string()},
                         {"seed", c.seed},
-                        {"version", common::version_string()},
                         {"scene", nlohmann::json::parse(common::scene_to_json(base))}};
     for (const Point& p : points) j["cases"].push_back({p.a, p.ca});
     common::write_text_atomic(cache / "coverage.json", j.dump(2) + "\n");
   }
-  std::vector<std::function<nlohmann::json()>> jobs;
-  for (const Point& p : points)
-    jobs.push_back([&, p] {
-      common::Scene s = base;
-      s.size_ratio = p.a, s.ca = p.ca;
-      const CaseRun cr{s, cache / run_name(p), "coverage: " + run_name(p), 3600.0};
-      const fs::path dir = cache / run_name(p);
-      if (has_summary(dir) && !foreign_case(cr).empty())
-        throw InputError("study", "--cache: " + dir.string() + " holds another case (" +
-                                      foreign_case(cr) + "); remove it to rerun");
-      if (!has_summary(dir) && !c.cached_only && run_case(program, cr, false)) {
-        std::error_code ec;
-        for (const char* f : {"result.h5", ".lock", "status.json"}) fs::remove(dir / f, ec);
-      }
-      return read_summary(dir);
-    });
-  const std::vector<nlohmann::json> runs = run_jobs(jobs, c.jobs);
+  const std::vector<nlohmann::json> runs = run_points(program, c, base, points, cache);
   std::ostringstream o;
   o << "size_ratio,ca,draw,status,size_ratio_answer,size_ratio_error,ca_answer,ca_error,"
        "shear_modulus,shear_modulus_answer,shear_modulus_error,z_size_ratio,z_ca,"
-       "z_shear_modulus\n";
-  Tally tally;
+       "z_shear_modulus,size_ratio_lo68,size_ratio_hi68,ca_lo68,ca_hi68,shear_modulus_lo68,"
+       "shear_modulus_hi68\n";
+  std::array<Tally, 2> tally;  // the posterior's intervals, linear propagation's
   Draws noise(c.seed + 1);
   for (std::size_t k = 0; k < points.size(); ++k) {
     const Truth t = truth_of(runs[k], cache / run_name(points[k]));
     if (!t.steady) {
-      o << points[k].a << ',' << points[k].ca << ",,not_steady" << std::string(10, ',') << '\n';
+      o << points[k].a << ',' << points[k].ca << ",,not_charted" << std::string(16, ',') << '\n';
       continue;
     }
     const double gs = kViscosity * kMeanVelocity / points[k].ca;
+    const std::array<double, 3> truth = {points[k].a, points[k].ca, gs};
     for (int d = 0; d <= c.draws; ++d) {
-      const InferResult r = infer(db, measure(t, noise, d > 0));
-      const std::array<double, 3> z = {z_score(r.a, r.a_error, points[k].a),
-                                       z_score(r.ca, r.ca_error, points[k].ca),
-                                       z_score(r.shear_modulus, r.shear_modulus_error, gs)};
-      o << points[k].a << ',' << points[k].ca << ',' << d << ',' << r.status << ',' << cell(r.a)
-        << ',' << cell(r.a_error) << ',' << cell(r.ca) << ',' << cell(r.ca_error) << ',' << cell(gs)
-        << ',' << cell(r.shear_modulus) << ',' << cell(r.shear_modulus_error) << ',' << cell(z[0])
-        << ',' << cell(z[1]) << ',' << cell(z[2]) << '\n';
+      const InferInput in = measure(t, noise, d > 0);
+      const InferResult r = infer(db, in);
+      o << draw_row(points[k], d, r, gs);
       if (d == 0) continue;
-      ++tally.draws;
-      if (r.status == "ok") ++tally.answered;
-      for (int q = 0; q < 3; ++q) {
-        const bool ok = r.status == "ok" && std::isfinite(z[q]);
-        tally.within1[q] += ok && z[q] <= 1.0;
-        tally.within2[q] += ok && z[q] <= 2.0;
-      }
+      tally[0].add(r, truth);
+      tally[1].add(infer(db, in, IntervalMethod::Linear), truth);
     }
   }
   fs::create_directories(out);
   common::write_text_atomic(out / "coverage.csv", o.str());
   summary(tally, out);
-  std::printf("wrote %s and coverage_summary.csv\n", (out / "coverage.csv").string().c_str());
-  return true;
+  const bool plotted = render_figures(
+      out, "coverage.gp", "# written by capsule study coverage; redraw with `gnuplot coverage.gp`",
+      {{"coverage",
+        {{"TITLE", "capsule infer against " + std::to_string(points.size()) +
+                       " off-grid runs of its database (level " + std::to_string(base.mesh) + ", " +
+                       std::string(common::name(base.membrane)) + " membrane)"}}}},
+      kPairCanvas);
+  std::printf("wrote %s, coverage_summary.csv%s\n", (out / "coverage.csv").string().c_str(),
+              plotted ? " and coverage.{png,pdf}" : " (gnuplot failed)");
+  return plotted;
+}
+
+std::string coverage_section(const fs::path& out, const std::string& command) {
+  const std::vector<std::vector<std::string>> sum = csv_rows(out / "coverage_summary.csv");
+  const std::vector<std::vector<std::string>> draws = csv_rows(out / "coverage.csv");
+  std::ostringstream o;
+  o << "## Intervals of `capsule infer` against off-grid runs\n\nMade by `" << command
+    << "` (capsule " << common::version_string() << ").\n\n"
+    << "Runs of the square-pore database's own scene at random (a/ell, Ca) inside its charted "
+       "domain, each measured 20 times with the errors infer assumes (L 0.02 ell, a_app "
+       "0.01 ell, v_O 1 %) and fed to infer as section 4.4 does (L, a_app, v_O, mu). The "
+       "fraction of answered draws whose interval holds the run's own a/ell, Ca and G_s; "
+       "calibrated intervals: 0.683 and 0.954.\n\n"
+       "| intervals | quantity | answered / draws | in 68 % | in 95 % |\n|---|---|---|---|---|\n";
+  const std::string figure = "\n![infer's answers against the runs' truth](coverage.png)\n";
+  for (std::size_t k = 1; k < sum.size(); ++k) {
+    const auto& r = sum[k];
+    if (r.size() < 6) continue;
+    o << "| " << r[0] << " | " << r[1] << " | " << r[3] << " / " << r[2] << " | " << r[4] << " | "
+      << r[5] << " |\n";
+  }
+  // Draw 0: the truth itself. Where it comes back outside its own 68 % interval the database
+  // misses the run by more than its estimated error.
+  int runs = 0, outside = 0, charted = 0;
+  double worst = 0;
+  for (std::size_t k = 1; k < draws.size(); ++k) {
+    const auto& r = draws[k];
+    if (r.size() < 20) continue;
+    if (r[3] == "not_charted") continue;
+    if (r[2] != "0") continue;
+    ++runs;
+    if (r[3] != "ok") continue;
+    ++charted;
+    const double ca = std::atof(r[1].c_str()), answer = std::atof(r[6].c_str());
+    worst = std::max(worst, std::abs(answer / ca - 1.0));
+    if (!(std::atof(r[16].c_str()) <= ca && ca <= std::atof(r[17].c_str()))) ++outside;
+  }
+  char line[400];
+  std::snprintf(line, sizeof line,
+                "\nThe truth itself as input (no noise): %d of %d runs answered; %d of them "
+                "return a Ca whose 68 %% interval misses the run's own, the largest relative "
+                "error in Ca %.2f. Those are the database's own errors beyond its estimate (the "
+                "leave-one-out error): a level-2, plain-membrane database folds where it is "
+                "hoop-compressed, and at small a/ell and Ca, where L barely changes with Ca, "
+                "a small error in L moves Ca far.\n\n",
+                charted, runs, outside, worst);
+  return o.str() + line + figure + "\n";
 }
 
 }  // namespace capsule::compare

@@ -20,4 +20,7 @@ struct CoverageRuns {
 /// kept in `cache`.
 bool coverage_study(const std::string& program, const CoverageRuns& runs,
                     const std::filesystem::path& cache, const std::filesystem::path& out);
+/// The study's tables in `out` (coverage_summary.csv, coverage.csv) as a section of
+/// docs/validation.md; `command` is the one that made them.
+std::string coverage_section(const std::filesystem::path& out, const std::string& command);
 }  // namespace capsule::compare

@@ -328,7 +328,8 @@ std::string steady_check_section(const std::vector<Row>& rows, const std::string
 }  // namespace
 
 bool report_command(const std::string& program, const WorkPrecisionRuns& runs,
-                    const fs::path& cache, const fs::path& steady_cache, const fs::path& out) {
+                    const fs::path& cache, const fs::path& steady_cache, const fs::path& out,
+                    const std::vector<std::function<std::string()>>& sections) {
   const bool quick = runs.quick || runs.cached_only;
   fs::create_directories(out);
   const std::string wp = "capsule study work-precision" +
@@ -370,6 +371,7 @@ bool report_command(const std::string& program, const WorkPrecisionRuns& runs,
     << convergence_section(rows, wp) << models_section(rows, cache, wp) << reference
     << "![Profiles of the reference case, both models](fig5a.png)\n\n"
     << published << steady;
+  for (const auto& section : sections) v << section();
   common::write_text_atomic(out / "validation.md", v.str());
 
   std::ostringstream p;

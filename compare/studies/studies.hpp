@@ -3,7 +3,9 @@
 // performance table. Each writes CSV and figures into `out` and returns true when it finished.
 
 #include <filesystem>
+#include <functional>
 #include <string>
+#include <vector>
 
 namespace capsule::compare {
 
@@ -38,11 +40,12 @@ bool steady_check_study(const std::string& program, const WorkPrecisionRuns& run
                         const std::filesystem::path& cache, const std::filesystem::path& out);
 
 /// `capsule report` (report.cpp): the work-precision study (runs from `cache`), the main job and
-/// the bench, written as validation.md, performance.md and the work-precision figure into out.
+/// the bench, written as validation.md, performance.md and the work-precision figure into out;
+/// `sections` (made by layers above, e.g. the inference's coverage) end validation.md.
 bool report_command(const std::string& program, const WorkPrecisionRuns& runs,
                     const std::filesystem::path& cache, const std::filesystem::path& steady_cache,
-                    const std::filesystem::path& out);
-
+                    const std::filesystem::path& out,
+                    const std::vector<std::function<std::string()>>& sections = {});
 /// Prints the performance table of DESIGN section 11 (`part`: all, or one of its parts).
 bool bench_command(bool quick, const std::string& part = "all");
 
