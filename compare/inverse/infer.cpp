@@ -199,14 +199,17 @@ struct Fit {
                                           std::optional<std::array<double, 2>> w = {}) const {
     const std::optional<MetricVector> f = m.at(a, ca);
     if (!f) return std::nullopt;
-    const MetricVector e = w ? m.model_error((*w)[0], (*w)[1]) : m.model_error(a, ca);
+    return residual_of(*f, w ? m.model_error((*w)[0], (*w)[1]) : m.model_error(a, ca));
+  }
+  // The same for the model's metrics f and errors e at the point.
+  Eigen::VectorXd residual_of(const MetricVector& f, const MetricVector& e) const {
     Eigen::VectorXd r(used.size());
     for (std::size_t i = 0; i < used.size(); ++i) {
       const int k = used[i];
       const Measured& y = in.metric[k];
       const double sigma = std::sqrt(y.error * y.error + e[k] * e[k] +
                                      std::pow(1e-6 * std::max(1.0, std::abs(y.value)), 2));
-      r[i] = ((*f)[k] - y.value) / sigma;
+      r[i] = (f[k] - y.value) / sigma;
     }
     return r;
   }
@@ -336,10 +339,10 @@ GridPosterior posterior_intervals(const Fit& fit, const InferInput& in, InferRes
   };
   const PosteriorPoint f = [&](double a, double ln_ca) -> std::optional<std::array<double, 2>> {
     const double ca = std::exp(ln_ca);
-    const auto r = fit.residual(a, ca, fit.model);
     const auto m = fit.model.at(a, ca);
-    if (!r || !m) return std::nullopt;
-    return std::array<double, 2>{r->squaredNorm(), ln_gs((*m)[kVelocityRatio], ca)};
+    if (!m) return std::nullopt;
+    const double chi2 = fit.residual_of(*m, fit.model.model_error(a, ca)).squaredNorm();
+    return std::array<double, 2>{chi2, ln_gs((*m)[kVelocityRatio], ca)};
   };
   // The spread of ln G_s at a point: mu's, v_O's or V's, and the model's error of v_O / V.
   double s2 = modulus ? std::pow(in.viscosity.error / in.viscosity.value, 2) : 0.0;
