@@ -348,16 +348,25 @@ DriverResult drive_scene(Dynamics& m, const Integration& how, const RunControl& 
       std::string(report->solve.converged ? unstable
                                           : "no convergence (" + report->solve.note + ")") +
       " from " + control.first_guess_name + ": ";
-  // From a coarser mesh's steady shape the time stepping starts there (the time in the
-  // history is then counted from it), from the axisymmetric shape at the initial one (an
-  // unbuckled equilibrium is left only slowly: it is no state of the flow).
+  // From a coarser mesh's steady shape the time stepping starts at the solve's best iterate
+  // (nearer the steady state than the guess: a shape of this mesh, residual no higher; the
+  // time in the history is then counted from it), from the axisymmetric shape at the initial
+  // one (an unbuckled equilibrium is left only slowly: it is no state of the flow).
   const bool from_guess = control.first_guess_is_flow_state;
+  const bool from_best = from_guess && !report->solve.converged && !report->solve.state.empty();
   if (control.progress)
     control.progress("steady: " + before + "time stepping to the outcome" +
-                     (from_guess ? " from the first guess" : ""));
+                     (from_best    ? " from the solve's best iterate"
+                      : from_guess ? " from the first guess"
+                                   : ""));
+  const std::vector<double> start = from_best    ? report->solve.state
+                                    : from_guess ? control.first_guess
+                                                 : std::vector<double>{};
   return solve_from_time_stepping(m, how, control, s, how.t_end,
-                                  before + (from_guess ? "time stepping from it: " : ""), *report,
-                                  o, from_guess ? control.first_guess : std::vector<double>{});
+                                  before + (from_best    ? "time stepping from its best iterate: "
+                                            : from_guess ? "time stepping from it: "
+                                                         : ""),
+                                  *report, o, start);
 }
 
 }  // namespace capsule::common

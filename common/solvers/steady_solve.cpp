@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 
 #include "common/solvers/dense_lu.hpp"
@@ -256,14 +257,27 @@ class SteadySolver {
       progress(res);
       if (res <= o_.tolerance) return finish(true, "converged");
       if (r_.pseudo_steps == 0) first_ = res;
+      if (res < best_residual_) best_residual_ = res, best_step_ = r_.pseudo_steps, best_ = y_;
       // Stalled: a third of the steps without a hundredfold fall (as the 3D reference case from
-      // the axisymmetric shape at level 2): not worth the remaining steps.
-      const bool stalled = r_.pseudo_steps >= o_.max_steps / 3 && res > 0.01 * first_;
+      // the axisymmetric shape at level 2), or kNoProgressSteps without a new lowest residual
+      // (the 3D tension-field membrane in the square pore at level 3, where G kinks at the
+      // scale of the steps and the residual wanders between 5e-4 and 5e-2): not worth the
+      // remaining steps.
+      const bool stalled = (r_.pseudo_steps >= o_.max_steps / 3 && res > 0.01 * first_) ||
+                           r_.pseudo_steps - best_step_ >= kNoProgressSteps;
       if (r_.pseudo_steps >= o_.max_steps || stalled) {
-        char note[160];
+        char note[200];
         std::snprintf(note, sizeof note,
-                      "no convergence in %d pseudo-time steps (residual %.2e > %.1e%s)",
-                      r_.pseudo_steps, res, o_.tolerance, stalled ? ", stalled" : "");
+                      "no convergence in %d pseudo-time steps (residual %.2e > %.1e%s; lowest "
+                      "%.2e at step %d)",
+                      r_.pseudo_steps, res, o_.tolerance, stalled ? ", stalled" : "",
+                      best_residual_, best_step_);
+        // The answer of a failed solve is its best iterate: a fallback to time stepping starts
+        // there.
+        if (best_.size() == n_ && best_step_ != r_.pseudo_steps) {
+          y_.swap(best_);
+          if (!g_(y_, gy_)) gy_.setConstant(NAN);
+        }
         return finish(false, note);
       }
       if (dtau_ < 1e-6)
@@ -355,12 +369,17 @@ class SteadySolver {
     fresh_ = false;
   }
 
-  void progress(double res) const {
+  // With L and v of the iterate: where the residual stalls (a law that is not twice
+  // differentiable), whether the metrics stand still says what the iterate is worth.
+  void progress(double res) {
     if (!o_.progress) return;
-    char line[200];
+    const std::optional<SampleValues> at = m_.sample(y_.data());
+    char line[220];
     std::snprintf(line, sizeof line,
-                  "steady: step %d, residual %.2e, dtau %.2e, %d GMRES iterations, %.0f s",
-                  r_.pseudo_steps, res, dtau_, krylov_.iterations(), seconds_since(start_));
+                  "steady: step %d, residual %.2e, dtau %.2e, L %.6f, v %.6f, %d GMRES "
+                  "iterations, %.0f s",
+                  r_.pseudo_steps, res, dtau_, at ? at->length : NAN, at ? at->velocity : NAN,
+                  krylov_.iterations(), seconds_since(start_));
     o_.progress(line);
   }
 
@@ -422,7 +441,14 @@ class SteadySolver {
   VectorXd jp_state_;   // where J_p was evaluated
   SteadySolveResult r_;
   double dtau_ = o_.dtau0;
-  double first_ = 0;    // the residual of the first guess
+  double first_ = 0;  // the residual of the first guess
+  // The iterate of lowest residual so far, and its step.
+  VectorXd best_;
+  double best_residual_ = INFINITY;
+  int best_step_ = 0;
+  // Steps since the lowest residual after which the solve has stalled: the 3D square pore at
+  // level 2 recovers from a rise within 7 steps.
+  static constexpr int kNoProgressSteps = 12;
   bool fresh_ = false;  // J_p evaluated at the current state
 };
 

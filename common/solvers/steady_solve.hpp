@@ -52,8 +52,8 @@ struct SteadyStability {
 
 struct SteadySolveResult {
   bool converged = false;
-  std::string note;  // why the solve stopped
-  std::vector<double> state;
+  std::string note;           // why the solve stopped
+  std::vector<double> state;  // the solution; unconverged, the iterate of lowest residual
   int pseudo_steps = 0, rejected_steps = 0, linear_iterations = 0;
   int jacobians = 0, factorizations = 0;
   long rhs_evaluations = 0;
