@@ -69,14 +69,16 @@ class ReportCommand final : public Subcommand {
     // The coverage table, redrawn from its cached runs (they take an hour): none without them.
     std::vector<std::function<std::string()>> sections;
     if (std::filesystem::exists(coverage / "coverage.json"))
-      sections.push_back([this, coverage, out] {
-        CoverageRuns c;
-        c.database = data_dir() / "square_pore" / "database.csv";
-        c.cached_only = true;
-        if (!coverage_study(program_, c, coverage, out)) return std::string();
-        return coverage_section(out, "capsule study coverage --cached --cache " +
-                                         coverage.string() + " --out " + out.string());
-      });
+      sections.push_back(
+          [this, coverage, out,
+           shown = coverage_cache_.empty() ? std::string("data/coverage") : coverage_cache_] {
+            CoverageRuns c;
+            c.database = data_dir() / "square_pore" / "database.csv";
+            c.cached_only = true;
+            if (!coverage_study(program_, c, coverage, out)) return std::string();
+            return coverage_section(
+                out, "capsule study coverage --cached --cache " + shown + " --out " + out.string());
+          });
     return exit_status(
         [&] { return report_command(program_, runs_, cache, steady, out, sections); });
   }

@@ -323,33 +323,32 @@ std::string coverage_section(const fs::path& out, const std::string& command) {
   for (std::size_t k = 1; k < sum.size(); ++k) {
     const auto& r = sum[k];
     if (r.size() < 6) continue;
-    o << "| " << r[0] << " | " << r[1] << " | " << r[3] << " / " << r[2] << " | " << r[4] << " | "
-      << r[5] << " |\n";
+    char f[64];
+    std::snprintf(f, sizeof f, "%.3f | %.3f", std::atof(r[4].c_str()), std::atof(r[5].c_str()));
+    o << "| " << r[0] << " | " << r[1] << " | " << r[3] << " / " << r[2] << " | " << f << " |\n";
   }
   // Draw 0: the truth itself. Where it comes back outside its own 68 % interval the database
   // misses the run by more than its estimated error.
   int runs = 0, outside = 0, charted = 0;
   double worst = 0;
   for (std::size_t k = 1; k < draws.size(); ++k) {
-    const auto& r = draws[k];
-    if (r.size() < 20) continue;
-    if (r[3] == "not_charted") continue;
-    if (r[2] != "0") continue;
+    const auto& r = draws[k];  // a line's empty trailing fields are not split off
+    if (r.size() < 4 || r[2] != "0") continue;
     ++runs;
-    if (r[3] != "ok") continue;
+    if (r[3] != "ok" || r.size() < 18) continue;
     ++charted;
     const double ca = std::atof(r[1].c_str()), answer = std::atof(r[6].c_str());
     worst = std::max(worst, std::abs(answer / ca - 1.0));
     if (!(std::atof(r[16].c_str()) <= ca && ca <= std::atof(r[17].c_str()))) ++outside;
   }
-  char line[400];
+  char line[800];
   std::snprintf(line, sizeof line,
-                "\nThe truth itself as input (no noise): %d of %d runs answered; %d of them "
+                "\nThe truth itself as input (no noise): %d of %d runs answered `ok`; %d of them "
                 "return a Ca whose 68 %% interval misses the run's own, the largest relative "
                 "error in Ca %.2f. Those are the database's own errors beyond its estimate (the "
-                "leave-one-out error): a level-2, plain-membrane database folds where it is "
-                "hoop-compressed, and at small a/ell and Ca, where L barely changes with Ca, "
-                "a small error in L moves Ca far.\n\n",
+                "leave-one-out error): a plain membrane folds where it is hoop-compressed, "
+                "and where L barely changes with Ca (small a/ell and Ca) a small error in L "
+                "moves Ca far.\n\n",
                 charted, runs, outside, worst);
   return o.str() + line + figure + "\n";
 }
