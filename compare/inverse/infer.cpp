@@ -362,6 +362,17 @@ GridPosterior posterior_intervals(const Fit& fit, const InferInput& in, InferRes
   return g;
 }
 
+// The errors of a/ell and Ca into res: linear propagation's from the covariance C of (a, ln Ca),
+// replaced by the posterior's where the model answers fast (unless `method` says linear).
+GridPosterior errors(const Fit& fit, const InferInput& in, const Eigen::Matrix2d& C,
+                     IntervalMethod method, InferResult& res) {
+  res.a_error = std::sqrt(C(0, 0));
+  res.ca_error = res.ca * std::sqrt(C(1, 1));
+  res.interval_method = "linear propagation";
+  if (!fit.model.answers_fast() || method != IntervalMethod::Automatic) return {};
+  return posterior_intervals(fit, in, res);
+}
+
 // G_s's interval from the posterior into res (after velocity_and_modulus set G_s).
 void modulus_interval(const GridPosterior& g, InferResult& res) {
   if (!g.valid || !std::isfinite(res.shear_modulus)) return;
@@ -425,12 +436,7 @@ InferResult infer(ForwardModel& model, const InferInput& in, IntervalMethod meth
   const bool have_j = fit.jacobian(a, ca, J);
   double smin = 0.0;
   const Eigen::Matrix2d C = covariance(J, have_j, smin);
-  res.a_error = std::sqrt(C(0, 0));
-  res.ca_error = ca * std::sqrt(C(1, 1));
-  res.interval_method = "linear propagation";
-  const GridPosterior posterior = model.answers_fast() && method == IntervalMethod::Automatic
-                                      ? posterior_intervals(fit, in, res)
-                                      : GridPosterior{};
+  const GridPosterior posterior = errors(fit, in, C, method, res);
   const bool on_edge =
       a <= d[0] + 1e-9 || a >= d[1] - 1e-9 || ca <= d[2] * (1 + 1e-9) || ca >= d[3] * (1 - 1e-9);
   char msg[400];
