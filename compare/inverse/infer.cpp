@@ -59,6 +59,12 @@ DatabaseModel::DatabaseModel(const fs::path& file) : file_(file) {
       for (int k = 0; k < kInferMetrics; ++k) loo_[k] = std::max(loo_[k], row.loo[i][k]);
     }
   }
+  // interp1's interpolants, built once.
+  for (const Row& r : rows_by_a_) {
+    std::array<Curve, kInferMetrics> c;
+    for (int k = 0; k < kInferMetrics; ++k) c[k] = interp1_curve(r.ca, r.m[k]);
+    curves_.push_back(std::move(c));
+  }
 }
 
 std::optional<MetricVector> DatabaseModel::interpolate(const std::vector<Row>& rows, double a,
@@ -66,8 +72,10 @@ std::optional<MetricVector> DatabaseModel::interpolate(const std::vector<Row>& r
   MetricVector out;
   for (int k = 0; k < kInferMetrics; ++k) {
     std::vector<double> as, vs;
-    for (const Row& r : rows)
-      if (const auto v = interp1(r.ca, r.m[k], ca)) as.push_back(r.a), vs.push_back(*v);
+    const bool built = &rows == &rows_by_a_ && curves_.size() == rows.size();
+    for (std::size_t i = 0; i < rows.size(); ++i)
+      if (const auto v = built ? curves_[i][k](ca) : interp1(rows[i].ca, rows[i].m[k], ca))
+        as.push_back(rows[i].a), vs.push_back(*v);
     const std::optional<double> v = interp1(as, vs, a);
     if (!v) return std::nullopt;
     out[k] = *v;

@@ -17,6 +17,7 @@
 #include <array>
 #include <cmath>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -79,6 +80,10 @@ class DatabaseModel final : public ForwardModel {
     std::vector<MetricVector> loo;  // leave-one-out error at each point
   };
   std::optional<MetricVector> interpolate(const std::vector<Row>& rows, double a, double ca) const;
+  // Each row's metric against Ca, built once (interp1 builds its PCHIP at every call, and
+  // the posterior evaluates some 10^4 points): curves_[row][metric].
+  using Curve = std::function<std::optional<double>(double)>;
+  std::vector<std::array<Curve, kInferMetrics>> curves_;
   std::filesystem::path file_;
   std::vector<Row> rows_by_a_;
   std::size_t rows_ = 0;

@@ -169,4 +169,16 @@ std::optional<double> interp1(std::vector<double> x, std::vector<double> y, doub
   return boost::math::interpolators::pchip<std::vector<double>>(std::move(x), std::move(y))(at);
 }
 
+std::function<std::optional<double>(double)> interp1_curve(std::vector<double> x,
+                                                           std::vector<double> y) {
+  if (x.size() < 4)
+    return [x = std::move(x), y = std::move(y)](double at) { return interp1(x, y, at); };
+  const double lo = x.front(), hi = x.back();
+  const boost::math::interpolators::pchip<std::vector<double>> p(std::move(x), std::move(y));
+  return [p, lo, hi](double at) -> std::optional<double> {
+    if (at < lo || at > hi) return std::nullopt;
+    return p(at);
+  };
+}
+
 }  // namespace capsule::compare

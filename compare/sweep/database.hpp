@@ -3,6 +3,7 @@
 // interpolant both `capsule infer` and the database figures use (issue 12).
 
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <optional>
 #include <string>
@@ -37,5 +38,8 @@ std::vector<std::string> split_csv_line(const std::string& line);
 /// grid points, so a monotone metric stays monotone and an inversion has one answer);
 /// linear below 4 points; nullopt outside [x.front(), x.back()].
 std::optional<double> interp1(std::vector<double> x, std::vector<double> y, double at);
+/// The same interpolant built once, for many evaluations (interp1 builds it at every call).
+std::function<std::optional<double>(double)> interp1_curve(std::vector<double> x,
+                                                           std::vector<double> y);
 
 }  // namespace capsule::compare
