@@ -306,6 +306,23 @@ DriverResult solve_from_time_stepping(Dynamics& m, const Integration& how,
   return t;
 }
 
+// After a solve from a coarser mesh's shape that wandered without a new lowest residual (G
+// kinks at the scale of the steps: the 3D tension-field membrane in the square pore at level
+// 3): time stepping from its lowest iterate to the run's own criterion. A second solve from
+// the time-stepped state would only wander again (about 10 minutes at level 3).
+DriverResult time_step_from_best(Dynamics& m, const Integration& how, const RunControl& control,
+                                 const Scene& s, const SteadySolveReport& report) {
+  if (control.progress)
+    control.progress("steady: the solve wandered (" + report.solve.note +
+                     "); time stepping from its lowest iterate to the run's criterion");
+  StartingAt at(m, report.solve.state);
+  DriverResult t = drive(at, how, control, scene_to_json(s));
+  t.note = "steady solve: " + report.solve.note + " from " + control.first_guess_name +
+           "; the outcome is time stepping's from its lowest iterate" +
+           (t.note.empty() ? "" : "; " + t.note);
+  return t;
+}
+
 }  // namespace
 
 DriverResult drive_scene(Dynamics& m, const Integration& how, const RunControl& control,
@@ -354,6 +371,7 @@ DriverResult drive_scene(Dynamics& m, const Integration& how, const RunControl& 
   // one (an unbuckled equilibrium is left only slowly: it is no state of the flow).
   const bool from_guess = control.first_guess_is_flow_state;
   const bool from_best = from_guess && !report->solve.converged && !report->solve.state.empty();
+  if (from_best && report->solve.cycled) return time_step_from_best(m, how, control, s, *report);
   if (control.progress)
     control.progress("steady: " + before + "time stepping to the outcome" +
                      (from_best    ? " from the solve's best iterate"

@@ -263,8 +263,8 @@ class SteadySolver {
       // (the 3D tension-field membrane in the square pore at level 3, where G kinks at the
       // scale of the steps and the residual wanders between 5e-4 and 5e-2): not worth the
       // remaining steps.
-      const bool stalled = (r_.pseudo_steps >= o_.max_steps / 3 && res > 0.01 * first_) ||
-                           r_.pseudo_steps - best_step_ >= kNoProgressSteps;
+      const bool cycled = r_.pseudo_steps - best_step_ >= kNoProgressSteps;
+      const bool stalled = (r_.pseudo_steps >= o_.max_steps / 3 && res > 0.01 * first_) || cycled;
       if (r_.pseudo_steps >= o_.max_steps || stalled) {
         char note[200];
         std::snprintf(note, sizeof note,
@@ -278,6 +278,7 @@ class SteadySolver {
           y_.swap(best_);
           if (!g_(y_, gy_)) gy_.setConstant(NAN);
         }
+        r_.cycled = cycled;
         return finish(false, note);
       }
       if (dtau_ < 1e-6)

@@ -52,7 +52,10 @@ struct SteadyStability {
 
 struct SteadySolveResult {
   bool converged = false;
-  std::string note;           // why the solve stopped
+  std::string note;  // why the solve stopped
+  /// Stopped because the residual wandered without a new lowest value (a G that kinks at the
+  /// scale of the steps): another solve from a nearby state would wander as well.
+  bool cycled = false;
   std::vector<double> state;  // the solution; unconverged, the iterate of lowest residual
   int pseudo_steps = 0, rejected_steps = 0, linear_iterations = 0;
   int jacobians = 0, factorizations = 0;

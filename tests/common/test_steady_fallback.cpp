@@ -177,3 +177,69 @@ TEST(SteadyFallback, WithoutTimeSteppingTheSolveIsStableButNotVerified) {
   for (int i = 0; i < capsule::testing::LinearRelaxation::n; ++i)
     EXPECT_NEAR(d.state[i], 1.0 + i, 1e-6);
 }
+
+namespace {
+
+// y_i' = -cbrt(y_i - c_i): G has a cusp at its zero, and Newton from near it overshoots
+// twofold (e -> -2 e). Pseudo-transient continuation from e = 0.01 settles on the two-cycle
+// e -> -e with a residual that rises to it: the solve wanders without a new lowest residual
+// (as the 3D tension-field membrane whose load kinks at the scale of the steps), while time
+// stepping reaches c_i in finite time.
+class Cusp final : public Toy {
+ public:
+  std::vector<double> initial_state() const override { return {0.0, 0.0, 0.0}; }
+  bool rhs(const double* y, double* ydot) override {
+    ++rhs_;
+    for (int i = 0; i < 3; ++i) ydot[i] = -std::cbrt(y[i] - 1.0 - i);
+    return true;
+  }
+  bool jacobian(const double* y, double* jac) override {
+    std::fill(jac, jac + 9, 0.0);
+    for (int i = 0; i < 3; ++i)
+      jac[4 * i] = -1.0 / (3.0 * std::pow(std::max(std::abs(y[i] - 1.0 - i), 1e-12), 2.0 / 3.0));
+    return true;
+  }
+  double normal_velocity(const double*, const double* ydot) override {
+    return std::max({std::abs(ydot[0]), std::abs(ydot[1]), std::abs(ydot[2])});
+  }
+  bool steady_drift(const double*, double* drift) override {
+    std::fill_n(drift, 3, 0.0);
+    return true;
+  }
+  bool steady_drift_jacobian(const double*, Eigen::MatrixXd& u, Eigen::MatrixXd& v) override {
+    u = Eigen::MatrixXd::Zero(3, 1), v = Eigen::MatrixXd::Zero(1, 3);
+    return true;
+  }
+};
+
+}  // namespace
+
+// A solve that wandered is not tried again from the time-stepped state (it would wander
+// as well): time stepping from its lowest iterate to the run's criterion is the outcome.
+TEST(SteadyFallback, AfterASolveThatWanderedOnlyTimeStepping) {
+  Cusp m;
+  common::Integration how;
+  how.t_end = 40.0;
+  common::RunControl c;
+  c.criteria.steady_tol = 1e-2;
+  c.first_guess = {1.01, 2.01, 3.01};
+  c.first_guess_name = "a coarser mesh's steady shape";
+  c.first_guess_is_flow_state = true;
+  int solves = 0;
+  c.progress = [&](const std::string& line) {
+    if (line.rfind("steady: step 0,", 0) == 0) ++solves;
+  };
+  common::Scene s;
+  s.steady_solve = true;
+  std::optional<common::SteadySolveReport> report;
+  const common::DriverResult d = common::drive_scene(m, how, c, s, nullptr, report);
+  ASSERT_TRUE(report.has_value());
+  EXPECT_FALSE(report->solve.converged);
+  EXPECT_TRUE(report->solve.cycled) << report->solve.note;
+  EXPECT_EQ(solves, 1);
+  ASSERT_FALSE(d.history.length.empty());
+  EXPECT_DOUBLE_EQ(d.history.length.front(), 1.01);  // the lowest iterate: the guess itself
+  EXPECT_EQ(d.outcome, common::Outcome::Steady) << d.note;
+  EXPECT_NEAR(d.history.length.back(), 1.0, 1e-5);
+  EXPECT_NE(d.note.find("lowest iterate"), std::string::npos) << d.note;
+}
