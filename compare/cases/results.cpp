@@ -1,5 +1,7 @@
 #include "compare/cases/results.hpp"
 
+#include <algorithm>
+
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -33,6 +35,23 @@ double radius_at_z0_csv(const fs::path& profile_csv) {
 common::Profile read_profile_csv(const fs::path& profile_csv) {
   const auto c = read_csv_columns(profile_csv, 5);
   return {c[0], c[1], c[2], c[3], c[4], {}};
+}
+
+std::vector<double> profile_samples(const common::Profile& p) {
+  const int n = p.size();
+  if (n < 2 || !(p.theta_over_pi.front() <= 1e-9) || !(p.theta_over_pi.back() >= 1.0 - 1e-9))
+    return {};
+  std::vector<double> out(2 * kProfileSamples);
+  int i = 0;
+  for (int k = 0; k < kProfileSamples; ++k) {
+    const double t = double(k) / (kProfileSamples - 1);
+    while (i + 2 < n && p.theta_over_pi[i + 1] < t) ++i;
+    const double t0 = p.theta_over_pi[i], t1 = p.theta_over_pi[i + 1];
+    const double s = t1 > t0 ? std::clamp((t - t0) / (t1 - t0), 0.0, 1.0) : 0.0;
+    out[k] = p.y[i] + s * (p.y[i + 1] - p.y[i]);
+    out[kProfileSamples + k] = p.z[i] + s * (p.z[i + 1] - p.z[i]);
+  }
+  return out;
 }
 
 std::vector<std::vector<double>> read_csv_columns(const fs::path& file, std::size_t n) {

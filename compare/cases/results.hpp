@@ -24,6 +24,14 @@ double radius_at_z0_csv(const std::filesystem::path& profile_csv);
 /// The first five columns of a run's profile.csv (theta/pi, y, z, tau1, tau2) as a Profile.
 common::Profile read_profile_csv(const std::filesystem::path& profile_csv);
 
+/// The profile at kProfileSamples reference angles theta / pi = k / (kProfileSamples - 1),
+/// front pole to rear pole: y at [k], z at [kProfileSamples + k], linear in theta between
+/// the run's points (about five per element at 3D level 3). The reference angle is material,
+/// so the samples of neighbouring runs interpolate into a profile (database.csv's profile
+/// columns, contour inference). Empty when the profile does not span [0, 1].
+inline constexpr int kProfileSamples = 33;
+std::vector<double> profile_samples(const common::Profile& p);
+
 /// The first n columns of a CSV file with a header line; rows with fewer are skipped.
 std::vector<std::vector<double>> read_csv_columns(const std::filesystem::path& file, std::size_t n);
 

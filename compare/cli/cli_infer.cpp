@@ -62,6 +62,19 @@ class InferCommand final : public Subcommand {
                     "database.csv of capsule sweep (default: data/<pore>_pore/database.csv; for "
                     "the circle, where the search starts if present)")
         ->type_name("FILE");
+    app->add_option("--contour", contour_,
+                    "the measured edge of the capsule: a CSV whose header names columns z (along "
+                    "the axis) and y (across it, from the axis), in ell or, with "
+                    "--channel-half-width, in micrometres; fitted whole against the database's "
+                    "profiles instead of --length and --apparent-size")
+        ->type_name("FILE");
+    app->add_option("--contour-error", contour_error_,
+                    "standard uncertainty of each contour point, the contour's unit (default "
+                    "a pixel of a 50-pixel ell: 0.02 ell)")
+        ->type_name("NUMBER");
+    app->add_option("--channel-half-width", half_width_,
+                    "the channel's half-width ell in micrometres: the contour is in micrometres")
+        ->type_name("MICROMETRES");
     app->add_option("--mesh", mesh_, "circle: axisymmetric mesh level, 1..5")
         ->capture_default_str()
         ->type_name("INTEGER");
@@ -72,6 +85,7 @@ class InferCommand final : public Subcommand {
     if (pore_ != "circle" && pore_ != "square")
       return input_error("infer", "--pore: " + pore_ + " is not allowed; allowed: circle, square");
     InferInput in;
+    if (const int rc = read_contour_option(in)) return rc;
     if (const int rc = read_measurements(in)) return rc;
     const auto level = common::parse_int(mesh_);
     if (!level || *level < 1 || *level > 5)
@@ -99,6 +113,13 @@ class InferCommand final : public Subcommand {
                                "case, finite values)");
       }
     }
+    if (in.contour && (pore_ != "square" || !database->has_profiles()))
+      return input_error("infer",
+                         "--contour: with " +
+                             (pore_ != "square" ? "--pore circle" : "the database " + db.string()) +
+                             " is not allowed; allowed: --pore square with a database "
+                             "that has the profile columns (capsule sweep collects "
+                             "them)");
     std::unique_ptr<AxisymModel> axisym;
     if (pore_ == "circle") {
       common::Scene s;
@@ -112,6 +133,49 @@ class InferCommand final : public Subcommand {
   }
 
  private:
+  // --contour and its unit and error into in.contour; 0, or the exit status of the refusal.
+  int read_contour_option(InferInput& in) {
+    auto fail = [](const std::string& m) { return input_error("infer", m); };
+    const bool given = app->count("--contour") > 0;
+    for (const char* o : {"--contour-error", "--channel-half-width"})
+      if (app->count(o) > 0 && !given)
+        return fail(std::string(o) + ": without --contour is not allowed; allowed: with --contour");
+    if (!given) return 0;
+    for (const char* o : {"--length", "--apparent-size"})
+      if (app->count(o) > 0)
+        return fail(std::string(o) +
+                    ": with --contour is not allowed; allowed: one of them (the "
+                    "contour holds the length and the apparent size)");
+    double width = 0.0;
+    if (app->count("--channel-half-width") > 0) {
+      const auto w = common::parse_double(half_width_);
+      if (!w || !(*w > 0.0 && *w < 1e6))
+        return fail("--channel-half-width: " + half_width_ +
+                    " is not allowed; allowed: a number of micrometres in (0, 1e6)");
+      width = *w;
+    }
+    try {
+      in.contour = read_contour(contour_, width);
+    } catch (const std::exception& e) {
+      return fail("--contour: " + std::string(e.what()) +
+                  " is not allowed; allowed: a CSV with columns z and y and at least " +
+                  std::to_string(kMinContourPoints) + " finite points");
+    }
+    const double unit = width > 0.0 ? width : 1.0;  // the contour's unit in ell
+    in.contour->error = ae::kLength;
+    if (app->count("--contour-error") > 0) {
+      const auto e = common::parse_double(contour_error_);
+      if (!e || !(*e > 0.0 && *e < 0.5 * unit))
+        return fail("--contour-error: " + contour_error_ +
+                    " is not allowed; allowed: a number in (0, " + exact_number(0.5 * unit) +
+                    "), the contour's unit");
+      in.contour->error = *e / unit;
+    } else {
+      assumed_.push_back({"--contour-error", ae::kLength * unit});
+    }
+    return 0;
+  }
+
   // The measured values and errors of the options into in, with their combinations
   // checked; 0, or the exit status of the refusal.
   int read_measurements(InferInput& in) {
@@ -147,7 +211,7 @@ class InferCommand final : public Subcommand {
         assumed_.push_back({flag + "-error", slots[i]->error});
       }
     }
-    if (!in.metric[kLength].given() || !in.metric[kApparentSize].given())
+    if (!in.contour && (!in.metric[kLength].given() || !in.metric[kApparentSize].given()))
       return input_error("infer",
                          std::string(in.metric[kLength].given() ? "--apparent-size" : "--length") +
                              ": none is not allowed; allowed: a measured value (L / ell and "
@@ -179,7 +243,8 @@ class InferCommand final : public Subcommand {
                     " is not allowed; allowed: a ratio v_O / V in (" + exact_number(ratio.lo) +
                     ", " + exact_number(ratio.hi) + "), as --velocity-ratio");
     }
-    if (in.metric[kAxialLength].given() && in.metric[kAxialLength].value > in.metric[kLength].value)
+    if (in.metric[kAxialLength].given() && in.metric[kLength].given() &&
+        in.metric[kAxialLength].value > in.metric[kLength].value)
       return fail("--axial-length: " + q_[kAxialLength].value +
                   " is not allowed; allowed: at most --length (" + q_[kLength].value +
                   "): L_a is measured on the axis, within L");
@@ -225,6 +290,11 @@ class InferCommand final : public Subcommand {
                        {"apparent_size_ratio", r.fitted[kApparentSize]},
                        {"axial_length", r.fitted[kAxialLength]},
                        {"velocity_ratio", r.fitted[kVelocityRatio]}};
+        if (in.contour)
+          j["contour"] = {{"points", in.contour->size()},
+                          {"error", in.contour->error},
+                          {"rms_distance", r.contour_rms},
+                          {"centre_z", r.contour_shift}};
       }
       // A path that is not UTF-8 (a byte-named file) is printed with U+FFFD, not dropped.
       std::printf("%s\n", j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace).c_str());
@@ -239,8 +309,8 @@ class InferCommand final : public Subcommand {
         line += (line.empty() ? "" : ", ") + std::string(b);
       }
       std::printf(
-          "assumed errors (none given: a pixel, 0.02 ell, for L and L_a, half one for "
-          "a_app, 1 %% for velocities): %s\n",
+          "assumed errors (none given: a pixel, 0.02 ell, for L, L_a and contour points, half "
+          "one for a_app, 1 %% for velocities): %s\n",
           line.c_str());
     }
     if (r.status != "ok") {
@@ -255,16 +325,20 @@ class InferCommand final : public Subcommand {
     if (r.shear_modulus == r.shear_modulus)
       std::printf("G_s     = %.4f +- %.4f N/m%s\n", r.shear_modulus, r.shear_modulus_error,
                   intervals(r.shear_modulus_interval).c_str());
+    if (in.contour)
+      std::printf(
+          "contour: %zu points, %.4f ell RMS from the fitted profile, its centre of mass "
+          "at z = %.4f ell\n",
+          in.contour->size(), r.contour_rms, r.contour_shift);
     std::printf("(%s, from the measurement errors%s; %s)\n",
                 posterior ? "the best fit; +- half its 68 % interval, and the intervals of the "
                             "posterior over the database"
                           : "+- one standard uncertainty",
                 pore_ == "square" ? " and the database's interpolation error" : "",
                 r.message.c_str());
-    (void)in;
   }
 
-  std::string pore_ = "square", database_, mesh_ = "3";
+  std::string pore_ = "square", database_, mesh_ = "3", contour_, contour_error_, half_width_;
   bool json_ = false;
   std::vector<std::pair<std::string, double>> assumed_;  // error options filled in
   std::vector<Quantity> q_ = {

@@ -12,6 +12,7 @@
 #include <stdexcept>
 
 #include "axisym/run.hpp"
+#include "compare/cases/results.hpp"
 #include "compare/inverse/posterior.hpp"
 #include "compare/sweep/database.hpp"
 
@@ -27,90 +28,83 @@ const char* const kLabel[kInferMetrics] = {"L/ell", "a_app/ell", "L_a/ell", "v_O
 
 }  // namespace
 
-DatabaseModel::DatabaseModel(const fs::path& file) : file_(file) {
-  const std::vector<std::string> columns(std::begin(kColumn), std::end(kColumn));
-  for (DatabaseSeries& s : read_database(file, columns).series) {
-    rows_ += s.ca.size();
-    if (s.ca.size() < 2) continue;
-    Row r{s.a, std::move(s.ca), {}, {}};
-    for (int k = 0; k < kInferMetrics; ++k) r.m[k] = std::move(s.value[kColumn[k]]);
-    rows_by_a_.push_back(std::move(r));
-  }
-  if (rows_by_a_.size() < 2)
-    throw std::runtime_error(file.string() +
-                             " has fewer than two a/ell with two steady cases each");
-  // Leave-one-out: each grid point predicted without itself (within its a/ell) and without
-  // its whole a/ell; the larger error of the two, kept per point.
-  for (std::size_t r = 0; r < rows_by_a_.size(); ++r) {
-    Row& row = rows_by_a_[r];
-    row.loo.assign(row.ca.size(), MetricVector{});
-    for (std::size_t i = 0; i < row.ca.size(); ++i) {
-      std::vector<Row> without_point = rows_by_a_, without_row = rows_by_a_;
-      Row& w = without_point[r];
-      w.ca.erase(w.ca.begin() + long(i));
-      for (auto& v : w.m) v.erase(v.begin() + long(i));
-      without_row.erase(without_row.begin() + long(r));
-      for (const auto* rows : {&without_point, &without_row}) {
-        const std::optional<MetricVector> p = interpolate(*rows, row.a, row.ca[i]);
-        if (!p) continue;
-        for (int k = 0; k < kInferMetrics; ++k)
-          row.loo[i][k] = std::max(row.loo[i][k], std::abs((*p)[k] - row.m[k][i]));
-      }
-      for (int k = 0; k < kInferMetrics; ++k) loo_[k] = std::max(loo_[k], row.loo[i][k]);
-    }
-  }
-  // interp1's interpolants, built once.
-  for (const Row& r : rows_by_a_) {
-    std::array<Curve, kInferMetrics> c;
-    for (int k = 0; k < kInferMetrics; ++k) c[k] = interp1_curve(r.ca, r.m[k]);
-    curves_.push_back(std::move(c));
-  }
+namespace {
+
+// The profile columns of database.csv (sweep.cpp): y at theta / pi = k / (kProfileSamples - 1),
+// then z.
+std::vector<std::string> profile_columns() {
+  std::vector<std::string> c;
+  for (const char* yz : {"y", "z"})
+    for (int k = 0; k < kProfileSamples; ++k)
+      c.push_back("profile_" + std::string(yz) + "_" + std::to_string(k));
+  return c;
 }
 
-std::optional<MetricVector> DatabaseModel::interpolate(const std::vector<Row>& rows, double a,
-                                                       double ca) const {
-  MetricVector out;
-  for (int k = 0; k < kInferMetrics; ++k) {
-    std::vector<double> as, vs;
-    const bool built = &rows == &rows_by_a_ && curves_.size() == rows.size();
-    for (std::size_t i = 0; i < rows.size(); ++i)
-      if (const auto v = built ? curves_[i][k](ca) : interp1(rows[i].ca, rows[i].m[k], ca))
-        as.push_back(rows[i].a), vs.push_back(*v);
-    const std::optional<double> v = interp1(as, vs, a);
-    if (!v) return std::nullopt;
-    out[k] = *v;
+bool has_column(const fs::path& file, const std::string& name) {
+  std::ifstream in(file);
+  std::string line;
+  std::getline(in, line);
+  const std::vector<std::string> head = split_csv_line(line);
+  return std::find(head.begin(), head.end(), name) != head.end();
+}
+
+}  // namespace
+
+DatabaseModel::DatabaseModel(const fs::path& file) : file_(file) {
+  const std::vector<std::string> columns(std::begin(kColumn), std::end(kColumn));
+  const Database db = read_database(file, columns);
+  for (const DatabaseSeries& s : db.series) rows_ += s.ca.size();
+  try {
+    metrics_ = std::make_unique<GridTable>(db, columns);
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error(file.string() + " has " + e.what());
   }
-  return out;
+  // A database collected before the profile columns has none: contour inference refuses it.
+  // Nor one with a charted row whose profile is missing (a run that wrote none).
+  if (has_column(file, "profile_y_0")) try {
+      const std::vector<std::string> pc = profile_columns();
+      profiles_ = std::make_unique<GridTable>(read_database(file, pc), pc);
+    } catch (const std::runtime_error&) {
+      profiles_.reset();
+    }
 }
 
 std::optional<MetricVector> DatabaseModel::at(double a, double ca) {
   ++evaluations_;
-  return interpolate(rows_by_a_, a, ca);
+  const auto v = metrics_->at(a, ca);
+  if (!v) return std::nullopt;
+  MetricVector m;
+  std::copy(v->begin(), v->end(), m.begin());
+  return m;
 }
 
 MetricVector DatabaseModel::model_error(double a, double ca) const {
-  // The leave-one-out errors of the grid points around (a, Ca), a quarter of them: they are
-  // measured at twice the grid spacing, and the interpolant's error falls as the spacing
-  // squared (checked against off-grid runs: verify_infer).
-  MetricVector e{};
-  auto lo = std::lower_bound(rows_by_a_.begin(), rows_by_a_.end(), a,
-                             [](const Row& r, double v) { return r.a < v; });
-  const std::size_t r1 = std::min<std::size_t>(lo - rows_by_a_.begin(), rows_by_a_.size() - 1);
-  const std::size_t r0 = r1 > 0 ? r1 - 1 : 0;
-  for (std::size_t r : {r0, r1}) {
-    const Row& row = rows_by_a_[r];
-    const std::size_t i1 = std::min<std::size_t>(
-        std::lower_bound(row.ca.begin(), row.ca.end(), ca) - row.ca.begin(), row.ca.size() - 1);
-    for (std::size_t i : {i1 > 0 ? i1 - 1 : 0, i1})
-      for (int k = 0; k < kInferMetrics; ++k) e[k] = std::max(e[k], 0.25 * row.loo[i][k]);
-  }
-  return e;
+  const std::vector<double> e = metrics_->error_near(a, ca);
+  MetricVector m;
+  std::copy(e.begin(), e.end(), m.begin());
+  return m;
+}
+
+MetricVector DatabaseModel::interpolation_error() const {
+  MetricVector m;
+  std::copy(metrics_->largest_error().begin(), metrics_->largest_error().end(), m.begin());
+  return m;
+}
+
+std::optional<std::vector<double>> DatabaseModel::profile_at(double a, double ca) {
+  if (!profiles_) return std::nullopt;
+  return profiles_->at(a, ca);
+}
+
+double DatabaseModel::profile_error(double a, double ca) const {
+  if (!profiles_) return 0.0;
+  // A point's error as a distance: the larger of its y and z errors, the largest point.
+  const std::vector<double> e = profiles_->error_near(a, ca);
+  return *std::max_element(e.begin(), e.end());
 }
 
 std::array<double, 4> DatabaseModel::domain() const {
-  double lo = INFINITY, hi = 0;
-  for (const Row& r : rows_by_a_) lo = std::min(lo, r.ca.front()), hi = std::max(hi, r.ca.back());
-  return {rows_by_a_.front().a, rows_by_a_.back().a, lo, hi};
+  return metrics_->domain();
 }
 
 std::string DatabaseModel::name() const {
@@ -203,11 +197,29 @@ struct Fit {
 
   // The weights are those at (wa, wca) when given: a difference quotient must not see the
   // model error jump where a step crosses a grid line.
+  // With a contour, its points' residuals follow the metrics' (contour.hpp).
   std::optional<Eigen::VectorXd> residual(double a, double ca, ForwardModel& m,
                                           std::optional<std::array<double, 2>> w = {}) const {
     const std::optional<MetricVector> f = m.at(a, ca);
     if (!f) return std::nullopt;
-    return residual_of(*f, w ? m.model_error((*w)[0], (*w)[1]) : m.model_error(a, ca));
+    const double wa = w ? (*w)[0] : a, wca = w ? (*w)[1] : ca;
+    const Eigen::VectorXd r = residual_of(*f, m.model_error(wa, wca));
+    if (!in.contour) return r;
+    const std::optional<std::vector<double>> p = m.profile_at(a, ca);
+    if (!p) return std::nullopt;
+    const std::vector<double> c =
+        contour_residuals(profile_curve(*p), *in.contour, m.profile_error(wa, wca));
+    Eigen::VectorXd all(r.size() + long(c.size()));
+    all << r, Eigen::Map<const Eigen::VectorXd>(c.data(), long(c.size()));
+    return all;
+  }
+  // What was fitted, for the messages.
+  std::string measured() const {
+    const std::string points =
+        in.contour ? std::to_string(in.contour->size()) + " contour points" : "";
+    if (used.empty()) return points;
+    const std::string m = std::to_string(used.size()) + " measurement(s)";
+    return points.empty() ? m : m + " and " + points;
   }
   // The same for the model's metrics f and errors e at the point.
   Eigen::VectorXd residual_of(const MetricVector& f, const MetricVector& e) const {
@@ -226,7 +238,6 @@ struct Fit {
   // is cached) of steps kStepA, kStepLnCa, on the other side at the domain's upper edge or
   // where the forward point has no steady shape.
   bool jacobian(double a0, double ca0, Eigen::MatrixXd& J) const {
-    J.resize(long(used.size()), 2);
     const std::array<double, 2> w{a0, ca0};
     double a2 = beside(a0, kStepA, d[1]);
     double c2 = std::exp(beside(std::log(ca0), kStepLnCa, std::log(d[3])));
@@ -237,6 +248,7 @@ struct Fit {
     if (!ra) a2 = a0 - kStepA, ra = residual(a2, ca0, model, w);
     if (!rc) c2 = ca0 * std::exp(-kStepLnCa), rc = residual(a0, c2, model, w);
     if (!r0 || !ra || !rc) return false;
+    J.resize(r0->size(), 2);
     J.col(0) = (*ra - *r0) / (a2 - a0);
     J.col(1) = (*rc - *r0) / (std::log(c2) - std::log(ca0));
     return true;
@@ -348,9 +360,9 @@ GridPosterior posterior_intervals(const Fit& fit, const InferInput& in, InferRes
   const PosteriorPoint f = [&](double a, double ln_ca) -> std::optional<std::array<double, 2>> {
     const double ca = std::exp(ln_ca);
     const auto m = fit.model.at(a, ca);
-    if (!m) return std::nullopt;
-    const double chi2 = fit.residual_of(*m, fit.model.model_error(a, ca)).squaredNorm();
-    return std::array<double, 2>{chi2, ln_gs((*m)[kVelocityRatio], ca)};
+    const auto r = m ? fit.residual(a, ca, fit.model) : std::nullopt;
+    if (!r) return std::nullopt;
+    return std::array<double, 2>{r->squaredNorm(), ln_gs((*m)[kVelocityRatio], ca)};
   };
   // The spread of ln G_s at a point: mu's, v_O's or V's, and the model's error of v_O / V.
   double s2 = modulus ? std::pow(in.viscosity.error / in.viscosity.value, 2) : 0.0;
@@ -397,6 +409,19 @@ Eigen::Matrix2d covariance(const Eigen::MatrixXd& J, bool have_j, double& smin) 
   return (J.transpose() * J).inverse();
 }
 
+// The profile at the answer and how the contour sits on it, into res.
+void fitted_contour(ForwardModel& model, const Contour& c, InferResult& res) {
+  const std::optional<std::vector<double>> p = model.profile_at(res.a, res.ca);
+  if (!p) return;
+  res.fitted_profile = *p;
+  Contour unit = c;
+  unit.error = 1.0;  // the residuals are then the distances
+  const std::vector<double> d = contour_residuals(profile_curve(*p), unit, 0.0, &res.contour_shift);
+  double s = 0;
+  for (double v : d) s += v * v;
+  res.contour_rms = std::sqrt(s / double(d.size()));
+}
+
 // A model whose budget of solves ran out gives no answer: no_solution, and why.
 bool budget_spent(const ForwardModel& model, InferResult& res) {
   const std::string why = model.exhausted();
@@ -416,6 +441,11 @@ InferResult infer(ForwardModel& model, const InferInput& in, IntervalMethod meth
   Fit fit{model, in, {}, d};
   for (int k = 0; k < kInferMetrics; ++k)
     if (in.metric[k].given()) fit.used.push_back(k);
+  if (in.contour && !model.has_profiles()) {
+    res.status = "outside_database";
+    res.message = model.name() + " has no profiles to fit a contour to";
+    return res;
+  }
 
   double a = NAN, ca = NAN;
   const double best = fit.search(a, ca);
@@ -466,7 +496,8 @@ InferResult infer(ForwardModel& model, const InferInput& in, IntervalMethod meth
                   "Ca = %.3g: Ca +- %.0f %%, a/ell +- %.3g; the shape barely changes with Ca, "
                   "d(%s)/d(ln Ca) = %.3g standard errors): measure L_a or the velocity ratio too, "
                   "or with smaller errors",
-                  a, ca, 100 * res.ca_error / ca, res.a_error, kLabel[fit.used[0]], dl);
+                  a, ca, 100 * res.ca_error / ca, res.a_error,
+                  fit.used.empty() ? "contour" : kLabel[fit.used[0]], dl);
     res.message = msg;
     return res;
   }
@@ -481,10 +512,11 @@ InferResult infer(ForwardModel& model, const InferInput& in, IntervalMethod meth
   }
   velocity_and_modulus(model, in, d, C, res);
   modulus_interval(posterior, res);
+  if (in.contour) fitted_contour(model, *in.contour, res);
   res.evaluations = model.evaluations();
   res.status = "ok";
-  std::snprintf(msg, sizeof msg, "fitted %zu measurement(s) with %.2f standard errors (RMS)",
-                fit.used.size(), res.misfit);
+  std::snprintf(msg, sizeof msg, "fitted %s with %.2f standard errors (RMS)",
+                fit.measured().c_str(), res.misfit);
   res.message = msg;
   return res;
 }

@@ -24,6 +24,8 @@
 #include <vector>
 
 #include "common/physics/scene.hpp"
+#include "compare/inverse/contour.hpp"
+#include "compare/sweep/database.hpp"
 
 namespace capsule::compare {
 
@@ -39,6 +41,14 @@ class ForwardModel {
   virtual std::optional<MetricVector> at(double a, double ca) = 0;
   /// The model's own error of each metric near (a, ca) (0 for a model solved directly).
   virtual MetricVector model_error(double a, double ca) const = 0;
+  /// The yz profile at (a, Ca) as profile samples (results.hpp profile_samples), or nullopt
+  /// where the model has none.
+  virtual std::optional<std::vector<double>> profile_at(double /*a*/, double /*ca*/) {
+    return std::nullopt;
+  }
+  /// The model's own error of the profile near (a, ca), in ell (a distance).
+  virtual double profile_error(double /*a*/, double /*ca*/) const { return 0.0; }
+  virtual bool has_profiles() const { return false; }
   /// Where at() may answer: a/ell and Ca ranges.
   virtual std::array<double, 4> domain() const = 0;
   virtual std::string name() const = 0;
@@ -55,13 +65,16 @@ class ForwardModel {
 };
 
 /// A sweep's database.csv (steady rows only) interpolated by monotone cubics (PCHIP) in Ca
-/// along each a/ell, then across a/ell.
+/// along each a/ell, then across a/ell (GridTable, database.hpp); with its profile columns,
+/// where the file has them, for contour inference.
 class DatabaseModel final : public ForwardModel {
  public:
   /// Reads `file`; throws std::runtime_error with a one-line reason if it cannot.
   explicit DatabaseModel(const std::filesystem::path& file);
   std::optional<MetricVector> at(double a, double ca) override;
   MetricVector model_error(double a, double ca) const override;
+  std::optional<std::vector<double>> profile_at(double a, double ca) override;
+  double profile_error(double a, double ca) const override;
   std::array<double, 4> domain() const override;
   std::string name() const override;
   std::vector<std::array<double, 2>> search_points() const override;
@@ -69,25 +82,15 @@ class DatabaseModel final : public ForwardModel {
   bool answers_fast() const override { return true; }
   /// The largest leave-one-out error of each metric over the grid (each point predicted
   /// without itself and without its a/ell).
-  const MetricVector& interpolation_error() const { return loo_; }
+  MetricVector interpolation_error() const;
   std::size_t rows() const { return rows_; }
+  /// Whether the file has the profile columns (profile_y_k, profile_z_k) of every charted row.
+  bool has_profiles() const override { return profiles_ != nullptr; }
 
  private:
-  struct Row {
-    double a;
-    std::vector<double> ca;
-    std::array<std::vector<double>, kInferMetrics> m;
-    std::vector<MetricVector> loo;  // leave-one-out error at each point
-  };
-  std::optional<MetricVector> interpolate(const std::vector<Row>& rows, double a, double ca) const;
-  // Each row's metric against Ca, built once (interp1 builds its PCHIP at every call, and
-  // the posterior evaluates some 10^4 points): curves_[row][metric].
-  using Curve = std::function<std::optional<double>(double)>;
-  std::vector<std::array<Curve, kInferMetrics>> curves_;
   std::filesystem::path file_;
-  std::vector<Row> rows_by_a_;
+  std::unique_ptr<GridTable> metrics_, profiles_;
   std::size_t rows_ = 0;
-  MetricVector loo_{};
   int evaluations_ = 0;
 };
 
@@ -139,6 +142,7 @@ struct Measured {
 
 struct InferInput {
   std::array<Measured, kInferMetrics> metric;  // L/ell, a_app/ell, L_a/ell, v_O/V
+  std::optional<Contour> contour;              // the measured edge (contour.hpp)
   Measured velocity;                           // v_O, m/s
   Measured viscosity;                          // mu, Pa s
   Measured mean_velocity;                      // V, m/s
@@ -157,6 +161,11 @@ struct InferResult {
   std::array<double, 4> a_interval{NAN, NAN, NAN, NAN}, ca_interval{NAN, NAN, NAN, NAN},
       shear_modulus_interval{NAN, NAN, NAN, NAN};
   double misfit = NAN;  // RMS of the weighted residuals at the answer
+  /// With a contour: the fitted profile's samples (results.hpp profile_samples), the axial
+  /// position of its centre of mass in the contour's frame (ell), and the RMS distance of the
+  /// points to it (ell).
+  std::vector<double> fitted_profile;
+  double contour_shift = NAN, contour_rms = NAN;
   MetricVector fitted{};
   int evaluations = 0;
   std::string model;

@@ -181,4 +181,84 @@ std::function<std::optional<double>(double)> interp1_curve(std::vector<double> x
   };
 }
 
+GridTable::GridTable(const Database& db, const std::vector<std::string>& columns)
+    : largest_(columns.size(), 0.0) {
+  for (const DatabaseSeries& d : db.series) {
+    if (d.ca.size() < 2) continue;
+    Series s{d.a, d.ca, {}, {}};
+    for (const std::string& c : columns) s.v.push_back(d.value.at(c));
+    series_.push_back(std::move(s));
+  }
+  if (series_.size() < 2)
+    throw std::runtime_error("fewer than two a/ell with two steady cases each");
+  const std::size_t n = columns.size();
+  for (std::size_t r = 0; r < series_.size(); ++r) {
+    Series& row = series_[r];
+    row.loo.assign(row.ca.size(), std::vector<double>(n, 0.0));
+    for (std::size_t i = 0; i < row.ca.size(); ++i) {
+      std::vector<Series> without_point = series_, without_row = series_;
+      Series& w = without_point[r];
+      w.ca.erase(w.ca.begin() + long(i));
+      for (auto& v : w.v) v.erase(v.begin() + long(i));
+      without_row.erase(without_row.begin() + long(r));
+      for (const auto* rows : {&without_point, &without_row}) {
+        const auto p = interpolate(*rows, nullptr, row.a, row.ca[i]);
+        if (!p) continue;
+        for (std::size_t k = 0; k < n; ++k)
+          row.loo[i][k] = std::max(row.loo[i][k], std::abs((*p)[k] - row.v[k][i]));
+      }
+      for (std::size_t k = 0; k < n; ++k) largest_[k] = std::max(largest_[k], row.loo[i][k]);
+    }
+  }
+  for (const Series& s : series_) {
+    std::vector<Curve> c;
+    for (std::size_t k = 0; k < n; ++k) c.push_back(interp1_curve(s.ca, s.v[k]));
+    curves_.push_back(std::move(c));
+  }
+}
+
+std::optional<std::vector<double>> GridTable::interpolate(
+    const std::vector<Series>& series, const std::vector<std::vector<Curve>>* curves, double a,
+    double ca) {
+  const std::size_t n = series.front().v.size();
+  std::vector<double> out(n);
+  std::vector<double> as, vs;
+  for (std::size_t k = 0; k < n; ++k) {
+    as.clear(), vs.clear();
+    for (std::size_t i = 0; i < series.size(); ++i)
+      if (const auto v = curves ? (*curves)[i][k](ca) : interp1(series[i].ca, series[i].v[k], ca))
+        as.push_back(series[i].a), vs.push_back(*v);
+    const std::optional<double> v = interp1(as, vs, a);
+    if (!v) return std::nullopt;
+    out[k] = *v;
+  }
+  return out;
+}
+
+std::optional<std::vector<double>> GridTable::at(double a, double ca) const {
+  return interpolate(series_, &curves_, a, ca);
+}
+
+std::vector<double> GridTable::error_near(double a, double ca) const {
+  std::vector<double> e(largest_.size(), 0.0);
+  auto lo = std::lower_bound(series_.begin(), series_.end(), a,
+                             [](const Series& r, double v) { return r.a < v; });
+  const std::size_t r1 = std::min<std::size_t>(lo - series_.begin(), series_.size() - 1);
+  const std::size_t r0 = r1 > 0 ? r1 - 1 : 0;
+  for (std::size_t r : {r0, r1}) {
+    const Series& row = series_[r];
+    const std::size_t i1 = std::min<std::size_t>(
+        std::lower_bound(row.ca.begin(), row.ca.end(), ca) - row.ca.begin(), row.ca.size() - 1);
+    for (std::size_t i : {i1 > 0 ? i1 - 1 : 0, i1})
+      for (std::size_t k = 0; k < e.size(); ++k) e[k] = std::max(e[k], 0.25 * row.loo[i][k]);
+  }
+  return e;
+}
+
+std::array<double, 4> GridTable::domain() const {
+  double lo = INFINITY, hi = 0;
+  for (const Series& r : series_) lo = std::min(lo, r.ca.front()), hi = std::max(hi, r.ca.back());
+  return {series_.front().a, series_.back().a, lo, hi};
+}
+
 }  // namespace capsule::compare

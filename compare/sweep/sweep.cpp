@@ -32,6 +32,7 @@
 #include "compare/cases/case_file.hpp"
 #include "compare/cases/case_runs.hpp"
 #include "compare/cases/jobs.hpp"
+#include "compare/cases/results.hpp"
 #include "compare/cases/scene_text.hpp"
 #include "compare/figures/figures.hpp"
 #include "compare/sweep/database.hpp"
@@ -175,7 +176,10 @@ std::map<CaseState, int> collect(const std::vector<Case>& cases, const fs::path&
   db << "size_ratio,ca,outcome,steady,length,axial_length,parachute_depth,apparent_size_ratio,"
         "velocity,extra_pressure_drop,tau1_max,tau2_min,area,volume,time,steady_criterion,"
         "steady_residual,pore,model,membrane,law,skalak_c,mesh_level,wall_element_size,"
-        "steady_solve,metric_drift,stationary,version\n";
+        "steady_solve,metric_drift,stationary,version";
+  for (const char* yz : {"y", "z"})
+    for (int k = 0; k < kProfileSamples; ++k) db << ",profile_" << yz << '_' << k;
+  db << '\n';
   st << "folder,size_ratio,ca,state,outcome,wall_seconds\n";
   const RowLimits limits = row_limits(cases);
   for (const Case& c : cases) {
@@ -203,7 +207,11 @@ std::map<CaseState, int> collect(const std::vector<Case>& cases, const fs::path&
        << field(folder_scene(c.dir) ? folder_scene(c.dir)->skalak_c : kNaN) << ','
        << s.value("mesh_level", 0) << ',' << field(json_number(mesh, "wall_element_size")) << ','
        << (s.contains("steady_solve") ? 1 : 0) << ',' << field(drift) << ',' << (stationary ? 1 : 0)
-       << ',' << s.value("version", "") << '\n';
+       << ',' << s.value("version", "");
+    const std::vector<double> profile = profile_samples(read_profile_csv(c.dir / "profile.csv"));
+    for (int k = 0; k < 2 * kProfileSamples; ++k)
+      db << ',' << (profile.empty() ? "" : field(profile[k]));
+    db << '\n';
   }
   db.close(), st.close();
   fs::rename(out / "database.csv.tmp", out / "database.csv");
@@ -263,6 +271,10 @@ void write_readme(const fs::path& out, const common::Scene& base, const std::vec
     << "metric_drift below " << exact_number(kStationaryDrift)
     << " (a plain membrane folded at the mesh scale: the shape flutters\n"
     << "in the folds, the metrics stand still); `capsule infer` charts the stationary rows.\n"
+    << "profile_y_k, profile_z_k (k = 0.." << kProfileSamples - 1
+    << ") = the yz profile at the reference angle theta / pi =\n"
+    << "k / " << kProfileSamples - 1
+    << " (front pole to rear pole; z from the centre of mass), for contour inference.\n"
     << "An empty field is a metric the run did not give. `status.csv` lists every case folder\n"
     << "and its state; above_ca_max: not run, a lower Ca of its a/ell elongated without end.\n";
 }

@@ -132,6 +132,32 @@ expect2 infer $m --mean-velocity 0.005 --viscosity 1
 expect2 infer $m --pore hexagon
 expect2 infer $m --pore circle --mesh 0
 expect2 infer $m --pore square --mesh 2
+# --contour: unreadable, short, malformed files, and the options that go with it.
+ct="$scratch/contours"
+mkdir -p "$ct"
+printf 'z,y\n' > "$ct/header_only.csv"
+printf 'z,y\n0,0.5\n0.1,0.5\n' > "$ct/two_points.csv"
+printf 'x,y\n0,0.5\n' > "$ct/no_z.csv"
+(printf 'z,y\n'; for i in 1 2 3 4 5 6 7 8 9; do printf '0.%s,0.5\n' "$i"; done; printf 'nan,0.5\n') \
+  > "$ct/nan.csv"
+(printf 'z,y\n'; for i in 1 2 3 4 5 6 7 8 9; do printf '0.%s,0.5\n' "$i"; done; printf 'abc,0.5\n') \
+  > "$ct/text.csv"
+(printf 'z,y\n'; for i in 1 2 3 4 5 6 7 8 9; do printf '0.%s,0.5\n' "$i"; done) > "$ct/fine.csv"
+printf '\x00\xff\xfe garbage\n' > "$ct/binary.csv"
+for f in "$ct"/header_only.csv "$ct"/two_points.csv "$ct"/no_z.csv "$ct"/nan.csv "$ct"/text.csv \
+  "$ct"/binary.csv "$ct" "$ct/missing.csv"; do
+  expect2 infer --contour "$f"
+done
+expect2 infer --contour "$ct/fine.csv" --length 2.5
+expect2 infer --contour "$ct/fine.csv" --apparent-size 1
+expect2 infer --contour "$ct/fine.csv" --pore circle
+expect2 infer --contour "$ct/fine.csv"  # the shipped database has no profiles
+for v in nan inf -1 0 0.5 abc ""; do
+  expect2 infer --contour "$ct/fine.csv" --contour-error "$v"
+  expect2 infer --contour "$ct/fine.csv" --channel-half-width "$v"
+done
+expect2 infer $m --contour-error 0.01
+expect2 infer $m --channel-half-width 50
 db="$src/data/circle_pore/database.csv"
 dbs="$scratch/db"
 mkdir -p "$dbs"
