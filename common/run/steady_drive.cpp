@@ -349,9 +349,13 @@ DriverResult drive_scene(Dynamics& m, const Integration& how, const RunControl& 
   // continuation alone wanders: a/R = 0.9, Ca = 0.01 did not converge in its steps).
   if (control.first_guess.empty())
     return solve_from_time_stepping(m, how, control, s, kFirstGuessTime, "", *report, o);
+  if (control.first_guess_is_flow_state &&
+      control.criteria.steady_criterion == SteadyCriterion::Shape)
+    o.settle_below = control.criteria.steady_tol;
   DriverResult d = steady_drive(m, how, control, scene_to_json(s), control.first_guess,
                                 control.first_guess_name, *report, o);
   if (report->solve.converged && d.outcome != Outcome::UnstableEquilibrium) return d;
+  o.settle_below = 0.0;
   // The given guess did not lead to a steady state (the 3D plain membrane buckles away from
   // the axisymmetric shape where it is compressed), or led to one time stepping leaves (the
   // 3D tension-field membrane near the axisymmetric shape): time stepping to the run's own

@@ -257,13 +257,19 @@ class SteadySolver {
       progress(res);
       if (res <= o_.tolerance) return finish(true, "converged");
       if (r_.pseudo_steps == 0) first_ = res;
-      if (res < best_residual_) best_residual_ = res, best_step_ = r_.pseudo_steps, best_ = y_;
+      if (res < best_residual_) {
+        best_residual_ = res, best_step_ = r_.pseudo_steps, best_ = y_;
+        best_settled_ = settled();
+      }
       // Stalled: a third of the steps without a hundredfold fall (as the 3D reference case from
       // the axisymmetric shape at level 2), or kNoProgressSteps without a new lowest residual
       // (the 3D tension-field membrane in the square pore at level 3, where G kinks at the
       // scale of the steps and the residual wanders between 5e-4 and 5e-2): not worth the
       // remaining steps.
-      const bool cycled = r_.pseudo_steps - best_step_ >= kNoProgressSteps;
+      // Or a rise of kRise over a lowest iterate that time stepping would call
+      // nearly steady (SteadySolveOptions::settle_below): time stepping from it is the short way.
+      const bool cycled = r_.pseudo_steps - best_step_ >= kNoProgressSteps ||
+                          (best_settled_ && res > kRise * best_residual_);
       const bool stalled = (r_.pseudo_steps >= o_.max_steps / 3 && res > 0.01 * first_) || cycled;
       if (r_.pseudo_steps >= o_.max_steps || stalled) {
         char note[200];
@@ -450,6 +456,18 @@ class SteadySolver {
   // Steps since the lowest residual after which the solve has stalled: the 3D square pore at
   // level 2 recovers from a rise within 7 steps.
   static constexpr int kNoProgressSteps = 12;
+  // The rise over a settled lowest iterate at which the solve stops (level 3, square pore,
+  // tension-field membrane: from 4.6e-4 to 5.5e-3 in one step, then 11 more steps above it).
+  static constexpr double kRise = 3.0;
+  bool best_settled_ = false;
+
+  // Whether the iterate moves slower than a third of settle_below (normal velocity of dy/dt).
+  bool settled() {
+    if (!(o_.settle_below > 0)) return false;
+    VectorXd ydot(n_);
+    return m_.rhs(y_.data(), ydot.data()) &&
+           m_.normal_velocity(y_.data(), ydot.data()) <= o_.settle_below / 3.0;
+  }
   bool fresh_ = false;  // J_p evaluated at the current state
 };
 

@@ -97,6 +97,10 @@ struct SteadySolveOptions {
   /// Keep the last model Jacobian in the result (SteadySolveResult::model_jacobian; n^2
   /// doubles, 470 MB at 3D level 3: off for the many solves of a branch continuation).
   bool keep_jacobian = false;
+  /// Where time stepping will take over from a failed solve (a first guess from a coarser
+  /// mesh): the run's shape tolerance. A solve whose lowest iterate moves slower than a third
+  /// of it stops (cycled) once the residual rises threefold from there. 0: never.
+  double settle_below = 0.0;
   std::function<void(const std::string&)> progress;
 };
 

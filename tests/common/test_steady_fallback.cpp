@@ -243,3 +243,33 @@ TEST(SteadyFallback, AfterASolveThatWanderedOnlyTimeStepping) {
   EXPECT_NEAR(d.history.length.back(), 1.0, 1e-5);
   EXPECT_NE(d.note.find("lowest iterate"), std::string::npos) << d.note;
 }
+
+// Where the lowest iterate already moves slower than a third of the run's criterion, a
+// threefold rise from it ends the solve at once, not kNoProgressSteps later.
+TEST(SteadyFallback, ASolveStopsAtTheFirstRiseFromANearlySteadyIterate) {
+  for (const double tol : {1e-2, 1.0}) {
+    Cusp m;
+    common::Integration how;
+    how.t_end = 40.0;
+    common::RunControl c;
+    c.criteria.steady_tol = tol;  // the guess moves at 0.2: settled only for the second
+    c.first_guess = {1.01, 2.01, 3.01};
+    c.first_guess_name = "a coarser mesh's steady shape";
+    c.first_guess_is_flow_state = true;
+    int last_step = 0;
+    c.progress = [&](const std::string& line) {
+      if (line.rfind("steady: step ", 0) == 0) last_step = std::stoi(line.substr(13));
+    };
+    common::Scene s;
+    s.steady_solve = true;
+    std::optional<common::SteadySolveReport> report;
+    const common::DriverResult d = common::drive_scene(m, how, c, s, nullptr, report);
+    ASSERT_TRUE(report.has_value());
+    EXPECT_TRUE(report->solve.cycled) << report->solve.note;
+    EXPECT_EQ(d.outcome, common::Outcome::Steady) << d.note;
+    if (tol < 0.1)
+      EXPECT_GE(last_step, 12) << "tolerance " << tol;  // the twelve steps without a new lowest
+    else
+      EXPECT_LT(last_step, 12) << "tolerance " << tol;  // threefold by step 8
+  }
+}
