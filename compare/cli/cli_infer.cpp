@@ -285,6 +285,9 @@ class InferCommand final : public Subcommand {
           j["shear_modulus"]["unit"] = "N/m";
         }
         j["interval_method"] = r.interval_method;
+        j["other_solutions"] = nlohmann::json::array();
+        for (const auto& o : r.other_solutions)
+          j["other_solutions"].push_back({{"size_ratio", o[0]}, {"ca", o[1]}, {"misfit", o[2]}});
         j["misfit"] = r.misfit;
         j["fitted"] = {{"length", r.fitted[kLength]},
                        {"apparent_size_ratio", r.fitted[kApparentSize]},
@@ -330,6 +333,11 @@ class InferCommand final : public Subcommand {
           "contour: %zu points, %.4f ell RMS from the fitted profile, its centre of mass "
           "at z = %.4f ell\n",
           in.contour->size(), r.contour_rms, r.contour_shift);
+    for (const auto& o : r.other_solutions)
+      std::printf(
+          "another solution fits as well: a/ell = %.4f, Ca = %.4f (%.2f standard errors, "
+          "RMS)\n",
+          o[0], o[1], o[2]);
     std::printf("(%s, from the measurement errors%s; %s)\n",
                 posterior ? "the best fit; +- half its 68 % interval, and the intervals of the "
                             "posterior over the database"

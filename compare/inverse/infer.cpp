@@ -256,14 +256,28 @@ struct Fit {
 
   // The best point of the first search (the database's, for a solved model with one) into
   // (a, ca); its squared residual, infinite when the model answered nowhere.
-  double search(double& a, double& ca) const {
-    double best = INFINITY;
+  // Into `starts` (when given), the search points that begin other fits: the best points of
+  // regions a tenth of the domain apart in a/ell or ln Ca, at most kStarts, best first.
+  double search(double& a, double& ca, std::vector<std::array<double, 3>>* starts = nullptr) const {
+    std::vector<std::array<double, 3>> all;
     for (const auto& p : model.search_points()) {
       const auto r = residual(p[0], p[1], model.search_model());
-      if (r && r->squaredNorm() < best) best = r->squaredNorm(), a = p[0], ca = p[1];
+      if (r) all.push_back({p[0], p[1], r->squaredNorm()});
     }
-    return best;
+    if (all.empty()) return INFINITY;
+    std::sort(all.begin(), all.end(), [](const auto& x, const auto& y) { return x[2] < y[2]; });
+    a = all[0][0], ca = all[0][1];
+    const double wa = 0.1 * (d[1] - d[0]), wc = 0.1 * std::log(d[3] / d[2]);
+    for (const auto& p : all) {
+      if (!starts || starts->size() >= kStarts) break;
+      bool apart = true;
+      for (const auto& q : *starts)
+        apart = apart && (std::abs(p[0] - q[0]) > wa || std::abs(std::log(p[1] / q[1])) > wc);
+      if (apart) starts->push_back(p);
+    }
+    return all[0][2];
   }
+  static constexpr std::size_t kStarts = 6;
 
   // Levenberg-Marquardt in (a, ln Ca) from (a, ca), whose residual is r; all three updated.
   void levenberg_marquardt(double& a, double& ca, Eigen::VectorXd& r) const {
@@ -422,6 +436,40 @@ void fitted_contour(ForwardModel& model, const Contour& c, InferResult& res) {
   res.contour_rms = std::sqrt(s / double(d.size()));
 }
 
+// Fits from the search's other starts (a fast model: a database answers in microseconds): the
+// best of all becomes (a, ca, r), and the others that fit as well as a 99.7 % region allows
+// (chi^2 within kOtherSolution of the best, RMS misfit at most 3) and lie apart from it go to
+// res.other_solutions. Where the measurements barely constrain the shape (no errors given to a
+// database's own row), one (L, a_app, v) can be met at two (a/ell, Ca).
+void other_solutions(const Fit& fit, double& a, double& ca, Eigen::VectorXd& r, InferResult& res) {
+  constexpr double kOtherSolution = 11.8;  // chi^2 of 99.73 % for two parameters
+  std::vector<std::array<double, 2>> found{{a, ca}};
+  std::vector<Eigen::VectorXd> fits{r};
+  std::vector<std::array<double, 3>> starts;
+  double sa = a, sc = ca;
+  fit.search(sa, sc, &starts);
+  for (std::size_t k = 1; k < starts.size(); ++k) {
+    double ka = starts[k][0], kc = starts[k][1];
+    std::optional<Eigen::VectorXd> kr = fit.residual(ka, kc, fit.model);
+    if (!kr) continue;
+    fit.levenberg_marquardt(ka, kc, *kr);
+    found.push_back({ka, kc}), fits.push_back(*kr);
+  }
+  std::size_t best = 0;
+  for (std::size_t k = 1; k < fits.size(); ++k)
+    if (fits[k].squaredNorm() < fits[best].squaredNorm()) best = k;
+  a = found[best][0], ca = found[best][1], r = fits[best];
+  for (std::size_t k = 0; k < fits.size(); ++k) {
+    if (k == best || fits[k].squaredNorm() > r.squaredNorm() + kOtherSolution || rms(fits[k]) > 3)
+      continue;
+    bool apart = std::abs(found[k][0] - a) > 0.005 || std::abs(std::log(found[k][1] / ca)) > 0.05;
+    for (const auto& o : res.other_solutions)
+      apart = apart && (std::abs(found[k][0] - o[0]) > 0.005 ||
+                        std::abs(std::log(found[k][1] / o[1])) > 0.05);
+    if (apart) res.other_solutions.push_back({found[k][0], found[k][1], rms(fits[k])});
+  }
+}
+
 // A model whose budget of solves ran out gives no answer: no_solution, and why.
 bool budget_spent(const ForwardModel& model, InferResult& res) {
   const std::string why = model.exhausted();
@@ -464,6 +512,7 @@ InferResult infer(ForwardModel& model, const InferInput& in, IntervalMethod meth
   Eigen::VectorXd r = *r0;
   fit.levenberg_marquardt(a, ca, r);
   if (budget_spent(model, res)) return res;
+  if (model.answers_fast()) other_solutions(fit, a, ca, r, res);
   res.a = a, res.ca = ca, res.misfit = rms(r);
   if (const auto f = model.at(a, ca)) res.fitted = *f;
   res.velocity_ratio = res.fitted[kVelocityRatio];

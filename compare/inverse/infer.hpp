@@ -165,6 +165,8 @@ struct InferResult {
   /// position of its centre of mass in the contour's frame (ell), and the RMS distance of the
   /// points to it (ell).
   std::vector<double> fitted_profile;
+  /// Other (a/ell, Ca) that fit nearly as well, and their RMS misfit (a fast model only).
+  std::vector<std::array<double, 3>> other_solutions;
   double contour_shift = NAN, contour_rms = NAN;
   MetricVector fitted{};
   int evaluations = 0;
