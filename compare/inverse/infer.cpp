@@ -448,6 +448,12 @@ void other_solutions(const Fit& fit, double& a, double& ca, Eigen::VectorXd& r, 
   std::vector<std::array<double, 3>> starts;
   double sa = a, sc = ca;
   fit.search(sa, sc, &starts);
+  // And the grid points that fit better than the first fit: an answer in a corner of the
+  // charted domain (the last steady Ca of an a/ell) is one a fit may not reach from inside.
+  for (const auto& p : fit.model.grid_points())
+    if (const auto rp = fit.residual(p[0], p[1], fit.model);
+        rp && rp->squaredNorm() < r.squaredNorm() - 0.01)
+      starts.push_back({p[0], p[1], rp->squaredNorm()});
   for (std::size_t k = 1; k < starts.size(); ++k) {
     double ka = starts[k][0], kc = starts[k][1];
     std::optional<Eigen::VectorXd> kr = fit.residual(ka, kc, fit.model);
@@ -455,9 +461,12 @@ void other_solutions(const Fit& fit, double& a, double& ca, Eigen::VectorXd& r, 
     fit.levenberg_marquardt(ka, kc, *kr);
     found.push_back({ka, kc}), fits.push_back(*kr);
   }
+  // Another fit replaces the first only if it is better by more than a hundredth of chi^2:
+  // along a flat valley (Ca undetermined) the first stays, and the verdict does not depend
+  // on which of equal fits the starts found.
   std::size_t best = 0;
   for (std::size_t k = 1; k < fits.size(); ++k)
-    if (fits[k].squaredNorm() < fits[best].squaredNorm()) best = k;
+    if (fits[k].squaredNorm() < fits[best].squaredNorm() - 0.01) best = k;
   a = found[best][0], ca = found[best][1], r = fits[best];
   for (std::size_t k = 0; k < fits.size(); ++k) {
     if (k == best || fits[k].squaredNorm() > r.squaredNorm() + kOtherSolution || rms(fits[k]) > 3)

@@ -49,6 +49,8 @@ class ForwardModel {
   /// The model's own error of the profile near (a, ca), in ell (a distance).
   virtual double profile_error(double /*a*/, double /*ca*/) const { return 0.0; }
   virtual bool has_profiles() const { return false; }
+  /// The points where the model is data (a database's grid), for the fit's extra starts.
+  virtual std::vector<std::array<double, 2>> grid_points() const { return {}; }
   /// Where at() may answer: a/ell and Ca ranges.
   virtual std::array<double, 4> domain() const = 0;
   virtual std::string name() const = 0;
@@ -86,6 +88,7 @@ class DatabaseModel final : public ForwardModel {
   std::size_t rows() const { return rows_; }
   /// Whether the file has the profile columns (profile_y_k, profile_z_k) of every charted row.
   bool has_profiles() const override { return profiles_ != nullptr; }
+  std::vector<std::array<double, 2>> grid_points() const override { return metrics_->nodes(); }
 
  private:
   std::filesystem::path file_;

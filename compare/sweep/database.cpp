@@ -255,6 +255,13 @@ std::vector<double> GridTable::error_near(double a, double ca) const {
   return e;
 }
 
+std::vector<std::array<double, 2>> GridTable::nodes() const {
+  std::vector<std::array<double, 2>> p;
+  for (const Series& r : series_)
+    for (double c : r.ca) p.push_back({r.a, c});
+  return p;
+}
+
 std::array<double, 4> GridTable::domain() const {
   double lo = INFINITY, hi = 0;
   for (const Series& r : series_) lo = std::min(lo, r.ca.front()), hi = std::max(hi, r.ca.back());

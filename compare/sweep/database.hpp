@@ -50,6 +50,8 @@ class GridTable {
   /// a/ell and Ca ranges: {a_lo, a_hi, ca_lo, ca_hi}.
   std::array<double, 4> domain() const;
   std::size_t columns() const { return largest_.size(); }
+  /// The grid points (a/ell, Ca) of the series, where the interpolant is the data.
+  std::vector<std::array<double, 2>> nodes() const;
 
  private:
   struct Series {
