@@ -10,6 +10,8 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 
+#include "common/run/io.hpp"
+#include "compare/cases/scene_text.hpp"
 #include "compare/cli/cli.hpp"
 #include "compare/figures/gnuplot.hpp"
 #include "compare/inverse/infer.hpp"
@@ -79,6 +81,11 @@ class InferCommand final : public Subcommand {
         ->capture_default_str()
         ->type_name("INTEGER");
     app->add_flag("--json", json_, "print the answer as JSON (for scripts)");
+    app->add_option("--plot", plot_,
+                    "square pore: write the answer (infer.json, CSVs) and its figures into this "
+                    "folder: the region in (a/ell, Ca) over the chart, the contour over the "
+                    "fitted profile")
+        ->type_name("FOLDER");
   }
 
   int execute() override {
@@ -113,6 +120,16 @@ class InferCommand final : public Subcommand {
                                "case, finite values)");
       }
     }
+    if (app->count("--plot") > 0) {
+      if (pore_ != "square")
+        return input_error("infer",
+                           "--plot: with --pore circle is not allowed; allowed: --pore "
+                           "square (the region drawn is the posterior over the database)");
+      const std::string why = plot_.empty() ? "--plot: \"\" is not allowed; allowed: a folder name"
+                                            : out_problem(plot_, &kPlotKind);
+      if (!why.empty())
+        return input_error("infer", why.substr(0, 6) == "--out:" ? "--plot:" + why.substr(6) : why);
+    }
     if (in.contour && (pore_ != "square" || !database->has_profiles()))
       return input_error("infer",
                          "--contour: with " +
@@ -129,6 +146,7 @@ class InferCommand final : public Subcommand {
     }
     const InferResult r = infer(axisym ? static_cast<ForwardModel&>(*axisym) : *database, in);
     print(r, in);
+    if (!plot_.empty() && r.status == "ok" && !write_plot(r, in, *database)) return 1;
     return r.status == "ok" ? 0 : 3;
   }
 
@@ -265,8 +283,9 @@ class InferCommand final : public Subcommand {
     return b;
   }
 
-  void print(const InferResult& r, const InferInput& in) const {
-    if (json_) {
+  // The answer as printed by --json and written by --plot.
+  nlohmann::json answer(const InferResult& r, const InferInput& in) const {
+    {
       nlohmann::json j = {{"status", r.status},
                           {"message", r.message},
                           {"pore", pore_},
@@ -299,8 +318,67 @@ class InferCommand final : public Subcommand {
                           {"rms_distance", r.contour_rms},
                           {"centre_z", r.contour_shift}};
       }
-      // A path that is not UTF-8 (a byte-named file) is printed with U+FFFD, not dropped.
-      std::printf("%s\n", j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace).c_str());
+      return j;
+    }
+  }
+
+  // The answer's files and figures in the --plot folder: infer.json, posterior.csv, chart.csv,
+  // answer.csv, and with a contour contour.csv and profile.csv (data/gnuplot/infer_*.gp).
+  bool write_plot(const InferResult& r, const InferInput& in, const DatabaseModel& db) const {
+    namespace fs = std::filesystem;
+    const fs::path dir = plot_;
+    fs::create_directories(dir);
+    common::write_text_atomic(dir / "infer.json", dump(answer(r, in)) + "\n");
+    std::string post = "size_ratio,ca,delta_chi2\n", chart = "size_ratio,ca\n";
+    for (const auto& q : r.posterior_grid)
+      post += exact_number(q[0]) + ',' + exact_number(q[1]) + ',' + exact_number(q[2]) + '\n';
+    for (const auto& q : db.grid_points())
+      chart += exact_number(q[0]) + ',' + exact_number(q[1]) + '\n';
+    std::string ans =
+        "size_ratio,ca,other\n" + exact_number(r.a) + ',' + exact_number(r.ca) + ",0\n";
+    for (const auto& o : r.other_solutions)
+      ans += exact_number(o[0]) + ',' + exact_number(o[1]) + ",1\n";
+    common::write_text_atomic(dir / "posterior.csv", post);
+    common::write_text_atomic(dir / "chart.csv", chart);
+    common::write_text_atomic(dir / "answer.csv", ans);
+    char title[160];
+    std::snprintf(title, sizeof title, "a/ell = %.4f, Ca = %.4f; %s", r.a, r.ca,
+                  r.interval_method.c_str());
+    std::vector<Figure> figures = {{"infer_region", {{"TITLE", title}}}};
+    if (in.contour && !r.fitted_profile.empty()) {
+      const ProfileCurve c = profile_curve(r.fitted_profile);
+      std::string prof = "y,z\n", pts = "y,z\n";
+      for (std::size_t k = 0; k < c.y.size(); ++k)
+        prof += exact_number(c.y[k]) + ',' + exact_number(c.z[k]) + '\n';
+      for (std::size_t k = c.y.size(); k-- > 0;)
+        prof += exact_number(-c.y[k]) + ',' + exact_number(c.z[k]) + '\n';
+      for (std::size_t j = 0; j < in.contour->size(); ++j)
+        pts += exact_number(in.contour->y[j]) + ',' +
+               exact_number(in.contour->z[j] - r.contour_shift) + '\n';
+      common::write_text_atomic(dir / "profile.csv", prof);
+      common::write_text_atomic(dir / "contour.csv", pts);
+      std::snprintf(title, sizeof title,
+                    "%zu measured points, %.4f ell RMS from the fitted profile", in.contour->size(),
+                    r.contour_rms);
+      figures.push_back({"infer_contour", {{"TITLE", title}}});
+    }
+    const bool drawn = render_figures(dir, "figures.gp",
+                                      "# written by capsule infer --plot; redraw with `gnuplot "
+                                      "figures.gp`",
+                                      figures, kProfileCanvas);
+    std::fprintf(stderr, "%s %s\n", drawn ? "figures:" : "figures failed (gnuplot):",
+                 (dir / "infer_region.{png,pdf}").string().c_str());
+    return drawn;
+  }
+
+  static std::string dump(const nlohmann::json& j) {
+    // A path that is not UTF-8 (a byte-named file) is printed with U+FFFD, not dropped.
+    return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace);
+  }
+
+  void print(const InferResult& r, const InferInput& in) const {
+    if (json_) {
+      std::printf("%s\n", dump(answer(r, in)).c_str());
       return;
     }
     std::printf("model: %s (%d evaluations)\n", r.model.c_str(), r.evaluations);
@@ -346,7 +424,9 @@ class InferCommand final : public Subcommand {
                 r.message.c_str());
   }
 
-  std::string pore_ = "square", database_, mesh_ = "3", contour_, contour_error_, half_width_;
+  std::string pore_ = "square", database_, mesh_ = "3", contour_, contour_error_, half_width_,
+              plot_;
+  inline static const OutKind kPlotKind{"an infer --plot folder", {"infer.json"}, {}};
   bool json_ = false;
   std::vector<std::pair<std::string, double>> assumed_;  // error options filled in
   std::vector<Quantity> q_ = {

@@ -388,6 +388,7 @@ GridPosterior posterior_intervals(const Fit& fit, const InferInput& in, InferRes
   const GridPosterior g = grid_posterior(f, box, std::sqrt(s2));
   if (!g.valid) return g;
   res.interval_method = "posterior";
+  for (const auto& q : g.fine) res.posterior_grid.push_back({q[0], std::exp(q[1]), q[2]});
   res.a_interval = {g.a.lo1, g.a.hi1, g.a.lo2, g.a.hi2};
   res.ca_interval = {std::exp(g.ln_ca.lo1), std::exp(g.ln_ca.hi1), std::exp(g.ln_ca.lo2),
                      std::exp(g.ln_ca.hi2)};
@@ -479,6 +480,65 @@ void other_solutions(const Fit& fit, double& a, double& ca, Eigen::VectorXd& r, 
   }
 }
 
+// Another solution inside the answer's own 95 % intervals (two standard uncertainties where
+// the errors are linear) is part of its region, not another answer.
+void drop_solutions_inside(InferResult& res) {
+  const bool posterior = std::isfinite(res.a_interval[2]) && std::isfinite(res.ca_interval[2]);
+  const double a0 = posterior ? res.a_interval[2] : res.a - 2 * res.a_error,
+               a1 = posterior ? res.a_interval[3] : res.a + 2 * res.a_error,
+               c0 = posterior ? res.ca_interval[2] : res.ca - 2 * res.ca_error,
+               c1 = posterior ? res.ca_interval[3] : res.ca + 2 * res.ca_error;
+  std::erase_if(res.other_solutions, [&](const std::array<double, 3>& o) {
+    return o[0] >= a0 && o[0] <= a1 && o[1] >= c0 && o[1] <= c1;
+  });
+}
+
+// The verdicts that give no number (exit 3), into res: the best fit on the domain's edge and
+// missing the data (outside_database), an undetermined Ca or a/ell (ill_posed), a misfit above
+// 3 (no_solution). J: the weighted residuals' Jacobian at the answer (have_j), smin its
+// smallest singular value.
+bool refused(const Fit& fit, const Eigen::MatrixXd& J, bool have_j, double smin, InferResult& res) {
+  const std::array<double, 4>& d = fit.d;
+  const double a = res.a, ca = res.ca;
+  const ForwardModel& model = fit.model;
+  const bool on_edge =
+      a <= d[0] + 1e-9 || a >= d[1] - 1e-9 || ca <= d[2] * (1 + 1e-9) || ca >= d[3] * (1 - 1e-9);
+  char msg[400];
+  if (on_edge && res.misfit > 1.0) {
+    res.status = "outside_database";
+    std::snprintf(msg, sizeof msg,
+                  "the measurements lie outside what %s covers (a/ell in [%.3g, %.3g], Ca in "
+                  "[%.3g, %.3g]): the closest point, a/ell = %.3g, Ca = %.3g on its edge, misses "
+                  "them by %.1f standard errors",
+                  model.name().c_str(), d[0], d[1], d[2], d[3], a, ca, res.misfit);
+    res.message = msg;
+    return true;
+  }
+  if (!have_j || smin <= 0 || !(res.ca_error < 0.5 * ca) || !(res.a_error < 0.1 * a)) {
+    res.status = "ill_posed";
+    const double dl = have_j ? J(0, 1) : NAN;  // d(L residual)/d ln Ca
+    std::snprintf(msg, sizeof msg,
+                  "the measurements do not determine Ca and a/ell here (near a/ell = %.3g, "
+                  "Ca = %.3g: Ca +- %.0f %%, a/ell +- %.3g; the shape barely changes with Ca, "
+                  "d(%s)/d(ln Ca) = %.3g standard errors): measure L_a or the velocity ratio too, "
+                  "or with smaller errors",
+                  a, ca, 100 * res.ca_error / ca, res.a_error,
+                  fit.used.empty() ? "contour" : kLabel[fit.used[0]], dl);
+    res.message = msg;
+    return true;
+  }
+  if (res.misfit > 3.0) {
+    res.status = "no_solution";
+    std::snprintf(msg, sizeof msg,
+                  "no (a/ell, Ca) of %s reproduces the measurements within their errors: the "
+                  "best, a/ell = %.4g, Ca = %.4g, misses them by %.1f standard errors (RMS)",
+                  model.name().c_str(), a, ca, res.misfit);
+    res.message = msg;
+    return true;
+  }
+  return false;
+}
+
 // A model whose budget of solves ran out gives no answer: no_solution, and why.
 bool budget_spent(const ForwardModel& model, InferResult& res) {
   const std::string why = model.exhausted();
@@ -533,46 +593,14 @@ InferResult infer(ForwardModel& model, const InferInput& in, IntervalMethod meth
   double smin = 0.0;
   const Eigen::Matrix2d C = covariance(J, have_j, smin);
   const GridPosterior posterior = errors(fit, in, C, method, res);
-  const bool on_edge =
-      a <= d[0] + 1e-9 || a >= d[1] - 1e-9 || ca <= d[2] * (1 + 1e-9) || ca >= d[3] * (1 - 1e-9);
-  char msg[400];
-  if (on_edge && res.misfit > 1.0) {
-    res.status = "outside_database";
-    std::snprintf(msg, sizeof msg,
-                  "the measurements lie outside what %s covers (a/ell in [%.3g, %.3g], Ca in "
-                  "[%.3g, %.3g]): the closest point, a/ell = %.3g, Ca = %.3g on its edge, misses "
-                  "them by %.1f standard errors",
-                  model.name().c_str(), d[0], d[1], d[2], d[3], a, ca, res.misfit);
-    res.message = msg;
-    return res;
-  }
-  if (!have_j || smin <= 0 || !(res.ca_error < 0.5 * ca) || !(res.a_error < 0.1 * a)) {
-    res.status = "ill_posed";
-    const double dl = have_j ? J(0, 1) : NAN;  // d(L residual)/d ln Ca
-    std::snprintf(msg, sizeof msg,
-                  "the measurements do not determine Ca and a/ell here (near a/ell = %.3g, "
-                  "Ca = %.3g: Ca +- %.0f %%, a/ell +- %.3g; the shape barely changes with Ca, "
-                  "d(%s)/d(ln Ca) = %.3g standard errors): measure L_a or the velocity ratio too, "
-                  "or with smaller errors",
-                  a, ca, 100 * res.ca_error / ca, res.a_error,
-                  fit.used.empty() ? "contour" : kLabel[fit.used[0]], dl);
-    res.message = msg;
-    return res;
-  }
-  if (res.misfit > 3.0) {
-    res.status = "no_solution";
-    std::snprintf(msg, sizeof msg,
-                  "no (a/ell, Ca) of %s reproduces the measurements within their errors: the "
-                  "best, a/ell = %.4g, Ca = %.4g, misses them by %.1f standard errors (RMS)",
-                  model.name().c_str(), a, ca, res.misfit);
-    res.message = msg;
-    return res;
-  }
+  drop_solutions_inside(res);
+  if (refused(fit, J, have_j, smin, res)) return res;
   velocity_and_modulus(model, in, d, C, res);
   modulus_interval(posterior, res);
   if (in.contour) fitted_contour(model, *in.contour, res);
   res.evaluations = model.evaluations();
   res.status = "ok";
+  char msg[200];
   std::snprintf(msg, sizeof msg, "fitted %s with %.2f standard errors (RMS)",
                 fit.measured().c_str(), res.misfit);
   res.message = msg;

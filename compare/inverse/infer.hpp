@@ -168,6 +168,8 @@ struct InferResult {
   /// position of its centre of mass in the contour's frame (ell), and the RMS distance of the
   /// points to it (ell).
   std::vector<double> fitted_profile;
+  /// The posterior's fine grid (a/ell, Ca, chi^2 above its minimum), for the figure.
+  std::vector<std::array<double, 3>> posterior_grid;
   /// Other (a/ell, Ca) that fit nearly as well, and their RMS misfit (a fast model only).
   std::vector<std::array<double, 3>> other_solutions;
   double contour_shift = NAN, contour_rms = NAN;

@@ -107,6 +107,7 @@ GridPosterior grid_posterior(const PosteriorPoint& f, const std::array<double, 4
   // fc / sqrt(12), joins the measured one, so that a fine posterior is not read as steps.
   r.ln_gs = mixture_interval(p, w, std::hypot(ln_gs_sigma, fc / std::sqrt(12.0)));
   r.points = int(coarse.size() + p.size());
+  for (const Point& q : p) r.fine.push_back({q.a, q.c, q.chi2 - best});
   r.valid = true;
   return r;
 }

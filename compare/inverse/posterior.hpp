@@ -11,6 +11,7 @@
 #include <array>
 #include <functional>
 #include <optional>
+#include <vector>
 
 namespace capsule::compare {
 
@@ -28,6 +29,8 @@ struct GridPosterior {
   bool valid = false;  // the model answered somewhere
   Interval a, ln_ca, ln_gs;
   int points = 0;  // where the posterior was evaluated
+  /// The fine grid: a/ell, ln Ca and chi^2 above its minimum, for the figure of the region.
+  std::vector<std::array<double, 3>> fine;
 };
 
 /// The posterior exp(-chi^2 / 2) over the box [a_lo, a_hi] x [ln_ca_lo, ln_ca_hi]: a coarse

@@ -157,6 +157,10 @@ for v in nan inf -1 0 0.5 abc ""; do
   expect2 infer --contour "$ct/fine.csv" --channel-half-width "$v"
 done
 expect2 infer $m --contour-error 0.01
+expect2 infer $m --plot ""
+expect2 infer $m --pore circle --plot "$scratch/p"
+mkdir -p "$scratch/plot_foreign" && echo mine > "$scratch/plot_foreign/notes.txt"
+expect2 infer $m --plot "$scratch/plot_foreign"
 expect2 infer $m --channel-half-width 50
 db="$src/data/circle_pore/database.csv"
 dbs="$scratch/db"

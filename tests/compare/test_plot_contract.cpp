@@ -289,3 +289,38 @@ TEST_F(PlotContract, AGnuplotFailureIsAnInternalErrorAndKeepsTheFigures) {
     EXPECT_EQ(slurp(dir / f), slurp(root_ / "run" / f)) << f;
   EXPECT_FALSE(fs::exists(dir / "fig5a.png.part"));
 }
+
+// capsule infer --plot: the answer's files and figures in a folder of its own; a folder of
+// another kind is refused (exit 2) and left as it was.
+TEST(InferPlot, WritesTheRegionAndRefusesAForeignFolder) {
+  if (std::system("gnuplot --version > /dev/null 2>&1") != 0) GTEST_FAIL() << "gnuplot missing";
+  const fs::path dir =
+      fs::temp_directory_path() / ("capsule_infer_plot_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  const std::string infer = std::string(CAPSULE_BINARY) +
+                            " infer --pore square --length 1.7 --apparent-size 0.85 --velocity "
+                            "6.6e-3 --viscosity 1 > /dev/null 2>&1 --plot ";
+  ASSERT_EQ(WEXITSTATUS(std::system((infer + "'" + dir.string() + "'").c_str())), 0);
+  for (const char* f : {"infer.json", "posterior.csv", "chart.csv", "answer.csv",
+                        "infer_region.png", "infer_region.pdf"})
+    EXPECT_TRUE(fs::exists(dir / f)) << f;
+  const auto j = nlohmann::json::parse(slurp(dir / "infer.json"));
+  EXPECT_EQ(j.value("status", ""), "ok");
+  // The region's grid holds its own minimum (delta chi^2 = 0) and reaches past 6.18.
+  std::ifstream post(dir / "posterior.csv");
+  std::string line;
+  std::getline(post, line);
+  double lo = INFINITY, hi = 0;
+  while (std::getline(post, line)) {
+    const double d = std::stod(line.substr(line.rfind(',') + 1));
+    lo = std::min(lo, d), hi = std::max(hi, d);
+  }
+  EXPECT_EQ(lo, 0.0);
+  EXPECT_GT(hi, 6.18);
+  const fs::path foreign = dir / "foreign";
+  fs::create_directories(foreign);
+  write(foreign / "notes.txt", "mine");
+  EXPECT_EQ(WEXITSTATUS(std::system((infer + "'" + foreign.string() + "'").c_str())), 2);
+  EXPECT_EQ(std::distance(fs::directory_iterator(foreign), fs::directory_iterator()), 1);
+  fs::remove_all(dir);
+}
