@@ -13,6 +13,7 @@
 // Writes coverage.csv (one row per draw) and coverage_summary.csv; runs kept in the cache
 // (finished ones reused, so that an interrupted study resumes, and `--cached` redraws).
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -124,6 +125,8 @@ std::string cell(double v) {
 struct Truth {
   bool steady = false;
   double length = NAN, apparent = NAN, velocity_ratio = NAN;
+  double parachute = NAN;       // L - L_a: the rear's hollow
+  std::vector<double> profile;  // its profile samples (results.hpp), for contour draws
 };
 
 Truth truth_of(const nlohmann::json& s, const fs::path& dir) {
@@ -133,7 +136,26 @@ Truth truth_of(const nlohmann::json& s, const fs::path& dir) {
   t.steady = true;
   t.length = json_number(m, "length"), t.apparent = json_number(m, "apparent_size_ratio");
   t.velocity_ratio = json_number(m, "velocity");
+  t.parachute = t.length - json_number(m, "axial_length");
+  t.profile = profile_samples(read_profile_csv(dir / "profile.csv"));
   return t;
+}
+
+// A contour drawn from the truth's profile: kContourPoints points evenly along the edge, the
+// capsule anywhere within one ell of the image's origin, each coordinate off by a pixel (the
+// error infer assumes, assumed_error::kLength), with v_O and mu as in measure().
+constexpr int kContourPoints = 40;
+InferInput measure_contour(const Truth& t, Draws& r) {
+  InferInput in;
+  Contour c = sample_contour(profile_curve(t.profile), kContourPoints, 2.0 * r.uniform() - 1.0);
+  for (std::size_t j = 0; j < c.size(); ++j)
+    c.y[j] += assumed_error::kLength * r.normal(), c.z[j] += assumed_error::kLength * r.normal();
+  c.error = assumed_error::kLength;
+  in.contour = c;
+  const double vo = t.velocity_ratio * kMeanVelocity;
+  in.velocity = {vo * (1.0 + assumed_error::kRelative * r.normal()), assumed_error::kRelative * vo};
+  in.viscosity = {kViscosity, 0.0};
+  return in;
 }
 
 // One synthetic measurement of the truth t, as an experimentalist would give it with no error
@@ -208,13 +230,15 @@ std::vector<std::vector<std::string>> csv_rows(const fs::path& file) {
   return rows;
 }
 
-void summary(const std::array<Tally, 2>& t, const fs::path& out) {
+// Methods: the posterior, linear propagation, and the contour's posterior (a database with
+// profiles only: methods = 3).
+void summary(const std::array<Tally, 3>& t, int methods_used, const fs::path& out) {
   std::ostringstream o;
   o << "method,quantity,draws,answered,within_1_sigma,within_2_sigma\n";
   std::printf("%-20s %-14s %6s %9s %8s %8s\n", "intervals", "quantity", "draws", "answered",
               "1 sigma", "2 sigma");
-  const char* methods[] = {"posterior", "linear propagation"};
-  for (int m = 0; m < 2; ++m)
+  const char* methods[] = {"posterior", "linear propagation", "contour"};
+  for (int m = 0; m < methods_used; ++m)
     for (int q = 0; q < 3; ++q) {
       const double f1 = double(t[m].within1[q]) / t[m].answered;
       const double f2 = double(t[m].within2[q]) / t[m].answered;
@@ -224,6 +248,26 @@ void summary(const std::array<Tally, 2>& t, const fs::path& out) {
                   t[m].answered, f1, f2);
     }
   common::write_text_atomic(out / "coverage_summary.csv", o.str());
+}
+
+// coverage_contour.csv: the median 68 % widths of ln G_s from (L, a_app) and from the contour
+// over the same draws, and their ratio.
+void contour_widths(std::vector<double> lengths, std::vector<double> contour, const fs::path& out) {
+  auto median = [](std::vector<double> v) {
+    if (v.empty()) return double(NAN);
+    std::nth_element(v.begin(), v.begin() + long(v.size() / 2), v.end());
+    return v[v.size() / 2];
+  };
+  const double ml = median(lengths), mc = median(contour);
+  fs::create_directories(out);
+  common::write_text_atomic(out / "coverage_contour.csv",
+                            "draws,median_width_lengths,median_width_contour,ratio\n" +
+                                std::to_string(lengths.size()) + ',' + cell(ml) + ',' + cell(mc) +
+                                ',' + cell(mc / ml) + '\n');
+  std::printf(
+      "G_s 68 %% width (ln) on %zu parachute draws: %.3f from L and a_app, %.3f from the "
+      "contour (ratio %.2f)\n",
+      lengths.size(), ml, mc, mc / ml);
 }
 
 // The runs of the points, from the cache or run now (c.jobs at once); their summaries.
@@ -273,8 +317,14 @@ bool coverage_study(const std::string& program, const CoverageRuns& c, const fs:
        "shear_modulus,shear_modulus_answer,shear_modulus_error,z_size_ratio,z_ca,"
        "z_shear_modulus,size_ratio_lo68,size_ratio_hi68,ca_lo68,ca_hi68,shear_modulus_lo68,"
        "shear_modulus_hi68\n";
-  std::array<Tally, 2> tally;  // the posterior's intervals, linear propagation's
-  Draws noise(c.seed + 1);
+  std::array<Tally, 3> tally;  // the posterior's intervals, linear propagation's, the contour's
+  Draws noise(c.seed + 1), contour_noise(c.seed + 2);
+  // The 68 % widths of ln G_s, (L, a_app) against the contour, on the same draws of runs with
+  // a parachute (a hollow rear deeper than a pixel).
+  std::vector<double> width_lengths, width_contour;
+  auto width = [](const InferResult& r) {
+    return std::log(r.shear_modulus_interval[1] / r.shear_modulus_interval[0]);
+  };
   for (std::size_t k = 0; k < points.size(); ++k) {
     const Truth t = truth_of(runs[k], cache / run_name(points[k]));
     if (!t.steady) {
@@ -290,11 +340,17 @@ bool coverage_study(const std::string& program, const CoverageRuns& c, const fs:
       if (d == 0) continue;
       tally[0].add(r, truth);
       tally[1].add(infer(db, in, IntervalMethod::Linear), truth);
+      if (!db.has_profiles() || t.profile.empty()) continue;
+      const InferResult rc = infer(db, measure_contour(t, contour_noise));
+      tally[2].add(rc, truth);
+      if (r.status == "ok" && rc.status == "ok" && t.parachute > assumed_error::kLength)
+        width_lengths.push_back(width(r)), width_contour.push_back(width(rc));
     }
   }
+  if (db.has_profiles()) contour_widths(width_lengths, width_contour, out);
   fs::create_directories(out);
   common::write_text_atomic(out / "coverage.csv", o.str());
-  summary(tally, out);
+  summary(tally, db.has_profiles() ? 3 : 2, out);
   const bool plotted = render_figures(
       out, "coverage.gp", "# written by capsule study coverage; redraw with `gnuplot coverage.gp`",
       {{"coverage",
@@ -350,7 +406,14 @@ std::string coverage_section(const fs::path& out, const std::string& command) {
                 "and where L barely changes with Ca (small a/ell and Ca) a small error in L "
                 "moves Ca far.\n\n",
                 charted, runs, outside, worst);
-  return o.str() + line + figure + "\n";
+  std::string contour;
+  const std::vector<std::vector<std::string>> w = csv_rows(out / "coverage_contour.csv");
+  if (w.size() > 1 && w[1].size() >= 4)
+    contour = "Contour (`infer --contour`, 40 points of one pixel each, with v_O): over the " +
+              w[1][0] + " draws of runs with a parachute (L - L_a above a pixel) that both " +
+              "answer, the median 68 % width of ln G_s is " + w[1][2] + " from the contour and " +
+              w[1][1] + " from L and a_app (ratio " + w[1][3] + ").\n\n";
+  return o.str() + line + contour + figure + "\n";
 }
 
 }  // namespace capsule::compare
