@@ -31,7 +31,7 @@ add_library(capsule_sweep STATIC sweep/sweep.cpp sweep/database.cpp)
 target_link_libraries(capsule_sweep PUBLIC capsule_figures)
 
 add_library(capsule_inverse STATIC inverse/infer.cpp inverse/databases.cpp inverse/coverage.cpp
-  inverse/posterior.cpp inverse/contour.cpp)
+  inverse/posterior.cpp inverse/contour.cpp inverse/laws.cpp)
 target_link_libraries(capsule_inverse PUBLIC capsule_sweep capsule_axisym capsule_figures)
 
 add_library(capsule_studies STATIC studies/study.cpp studies/study_convergence.cpp

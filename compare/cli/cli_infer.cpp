@@ -7,14 +7,18 @@
 
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "common/run/io.hpp"
 #include "compare/cases/scene_text.hpp"
 #include "compare/cli/cli.hpp"
 #include "compare/figures/gnuplot.hpp"
 #include "compare/inverse/infer.hpp"
+#include "compare/inverse/laws.hpp"
+#include "compare/sweep/database.hpp"
 
 namespace capsule::compare {
 
@@ -77,6 +81,11 @@ class InferCommand final : public Subcommand {
     app->add_option("--channel-half-width", half_width_,
                     "the channel's half-width ell in micrometres: the contour is in micrometres")
         ->type_name("MICROMETRES");
+    app->add_option("--compare-laws", laws_,
+                    "square pore: database.csv files of other membrane laws (comma-separated), "
+                    "fitted beside --database: which law fits the measurements better, by the "
+                    "evidence ratio")
+        ->type_name("FILES");
     app->add_option("--mesh", mesh_, "circle: axisymmetric mesh level, 1..5")
         ->capture_default_str()
         ->type_name("INTEGER");
@@ -144,6 +153,7 @@ class InferCommand final : public Subcommand {
       s.mesh = *level;
       axisym = std::make_unique<AxisymModel>(s, database);
     }
+    if (app->count("--compare-laws") > 0) return compare_laws_command(in, database, db);
     const InferResult r = infer(axisym ? static_cast<ForwardModel&>(*axisym) : *database, in);
     print(r, in);
     if (!plot_.empty() && r.status == "ok" && !write_plot(r, in, *database)) return 1;
@@ -151,6 +161,62 @@ class InferCommand final : public Subcommand {
   }
 
  private:
+  // --compare-laws: the measurements against --database and each of the other files; exit 0
+  // when a law is named, 3 when the measurements do not tell them apart.
+  int compare_laws_command(const InferInput& in, const std::shared_ptr<DatabaseModel>& first,
+                           const fs::path& first_file) {
+    if (pore_ != "square")
+      return input_error("infer",
+                         "--compare-laws: with --pore circle is not allowed; allowed: "
+                         "--pore square (databases of each law)");
+    std::vector<std::unique_ptr<DatabaseModel>> others;
+    std::vector<ForwardModel*> models = {first.get()};
+    std::vector<std::string> names = {law_name(first_file)};
+    for (const std::string& f : split_list(laws_)) {
+      try {
+        others.push_back(std::make_unique<DatabaseModel>(f));
+      } catch (const std::exception& e) {
+        return input_error("infer", "--compare-laws: " + std::string(e.what()) +
+                                        "; allowed: database.csv files of capsule sweep");
+      }
+      if (in.contour && !others.back()->has_profiles())
+        return input_error("infer", "--compare-laws: " + f +
+                                        " is not allowed with --contour; allowed: a database "
+                                        "with the profile columns");
+      models.push_back(others.back().get()), names.push_back(law_name(f));
+    }
+    const LawComparison c = compare_laws(models, names, in);
+    for (const LawFit& f : c.fits)
+      std::printf("%-28s %-16s a/ell = %.4f, Ca = %.4f, chi^2 = %.2f, ln evidence = %.2f\n",
+                  f.law.c_str(), f.result.status.c_str(), f.result.a, f.result.ca, f.result.chi2,
+                  f.result.log_evidence);
+    std::printf("%s\n", c.verdict.c_str());
+    return c.distinguishable ? 0 : 3;
+  }
+
+  // A database's law (its law column and Skalak C), or its file name.
+  static std::string law_name(const fs::path& file) {
+    std::ifstream in(file);
+    std::string head, row;
+    std::getline(in, head), std::getline(in, row);
+    const std::vector<std::string> h = split_csv_line(head), v = split_csv_line(row);
+    std::string law, c;
+    for (std::size_t k = 0; k < h.size() && k < v.size(); ++k) {
+      if (h[k] == "law") law = v[k];
+      if (h[k] == "skalak_c") c = v[k];
+    }
+    if (law.empty()) return file.string();
+    return law == "skalak" ? law + " (C " + c + ")" : law;
+  }
+
+  static std::vector<std::string> split_list(const std::string& s) {
+    std::vector<std::string> out;
+    std::stringstream ss(s);
+    for (std::string item; std::getline(ss, item, ',');)
+      if (!item.empty()) out.push_back(item);
+    return out;
+  }
+
   // --contour and its unit and error into in.contour; 0, or the exit status of the refusal.
   int read_contour_option(InferInput& in) {
     auto fail = [](const std::string& m) { return input_error("infer", m); };
@@ -425,7 +491,7 @@ class InferCommand final : public Subcommand {
   }
 
   std::string pore_ = "square", database_, mesh_ = "3", contour_, contour_error_, half_width_,
-              plot_;
+              plot_, laws_;
   inline static const OutKind kPlotKind{"an infer --plot folder", {"infer.json"}, {}};
   bool json_ = false;
   std::vector<std::pair<std::string, double>> assumed_;  // error options filled in

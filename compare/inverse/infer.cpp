@@ -388,6 +388,7 @@ GridPosterior posterior_intervals(const Fit& fit, const InferInput& in, InferRes
   const GridPosterior g = grid_posterior(f, box, std::sqrt(s2));
   if (!g.valid) return g;
   res.interval_method = "posterior";
+  res.log_evidence = g.log_evidence;
   for (const auto& q : g.fine) res.posterior_grid.push_back({q[0], std::exp(q[1]), q[2]});
   res.a_interval = {g.a.lo1, g.a.hi1, g.a.lo2, g.a.hi2};
   res.ca_interval = {std::exp(g.ln_ca.lo1), std::exp(g.ln_ca.hi1), std::exp(g.ln_ca.lo2),
@@ -582,7 +583,7 @@ InferResult infer(ForwardModel& model, const InferInput& in, IntervalMethod meth
   fit.levenberg_marquardt(a, ca, r);
   if (budget_spent(model, res)) return res;
   if (model.answers_fast()) other_solutions(fit, a, ca, r, res);
-  res.a = a, res.ca = ca, res.misfit = rms(r);
+  res.a = a, res.ca = ca, res.misfit = rms(r), res.chi2 = r.squaredNorm();
   if (const auto f = model.at(a, ca)) res.fitted = *f;
   res.velocity_ratio = res.fitted[kVelocityRatio];
   res.evaluations = model.evaluations();

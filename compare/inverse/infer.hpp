@@ -164,6 +164,9 @@ struct InferResult {
   std::array<double, 4> a_interval{NAN, NAN, NAN, NAN}, ca_interval{NAN, NAN, NAN, NAN},
       shear_modulus_interval{NAN, NAN, NAN, NAN};
   double misfit = NAN;  // RMS of the weighted residuals at the answer
+  double chi2 = NAN;    // their sum of squares
+  /// ln of the posterior's evidence over the model's domain (posterior.hpp; NaN without one).
+  double log_evidence = NAN;
   /// With a contour: the fitted profile's samples (results.hpp profile_samples), the axial
   /// position of its centre of mass in the contour's frame (ell), and the RMS distance of the
   /// points to it (ell).

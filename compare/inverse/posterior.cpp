@@ -101,6 +101,13 @@ GridPosterior grid_posterior(const PosteriorPoint& f, const std::array<double, 4
     ma[p[k].a] += w[k], mc[p[k].c] += w[k];
   }
   const double fa = (fine[1] - fine[0]) / (n - 1), fc = (fine[3] - fine[2]) / (n - 1);
+  double mass = 0;
+  for (double v : w) mass += v;
+  // The prior is flat over the charted domain: the part of the box where the model answers,
+  // measured by the coarse grid.
+  const double domain =
+      (box[1] - box[0]) * (box[3] - box[2]) * double(coarse.size()) / double(kCoarse * kCoarse);
+  r.log_evidence = -0.5 * best + std::log(mass * fa * fc / domain);
   r.a = lattice_interval(ma, fa);
   r.ln_ca = lattice_interval(mc, fc);
   // ln G_s varies across a cell about as ln Ca does (G_s = mu V / Ca): the cell's own spread,

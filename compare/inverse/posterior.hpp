@@ -9,6 +9,7 @@
 // pore's) cannot afford it and keeps linear propagation.
 
 #include <array>
+#include <cmath>
 #include <functional>
 #include <optional>
 #include <vector>
@@ -29,6 +30,9 @@ struct GridPosterior {
   bool valid = false;  // the model answered somewhere
   Interval a, ln_ca, ln_gs;
   int points = 0;  // where the posterior was evaluated
+  /// ln of the evidence: the likelihood exp(-chi^2 / 2) averaged over the prior (flat in a/ell
+  /// and ln Ca over the charted domain), for comparing models (laws) on the same measurements.
+  double log_evidence = NAN;
   /// The fine grid: a/ell, ln Ca and chi^2 above its minimum, for the figure of the region.
   std::vector<std::array<double, 3>> fine;
 };

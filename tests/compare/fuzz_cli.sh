@@ -158,6 +158,9 @@ for v in nan inf -1 0 0.5 abc ""; do
 done
 expect2 infer $m --contour-error 0.01
 expect2 infer $m --plot ""
+expect2 infer $m --compare-laws "$scratch/missing.csv"
+expect2 infer $m --compare-laws "$scratch"
+expect2 infer $m --pore circle --compare-laws "$src/data/square_pore/database.csv"
 expect2 infer $m --pore circle --plot "$scratch/p"
 mkdir -p "$scratch/plot_foreign" && echo mine > "$scratch/plot_foreign/notes.txt"
 expect2 infer $m --plot "$scratch/plot_foreign"

@@ -16,6 +16,7 @@
 #include "compare/cases/results.hpp"
 #include "compare/inverse/contour.hpp"
 #include "compare/inverse/infer.hpp"
+#include "compare/inverse/laws.hpp"
 
 namespace fs = std::filesystem;
 using namespace capsule::compare;
@@ -36,10 +37,16 @@ std::vector<double> shape(double b, double c, double p) {
 }
 
 // The synthetic family: the capsule narrows and lengthens with Ca at fixed volume, and its
-// rear hollows; L changes little with Ca at small a/ell, the shape much more.
-std::vector<double> family(double a, double ca) {
+// rear hollows; L changes little with Ca at small a/ell, the shape much more. `law` 1 is a
+// second law whose rear pole is also pushed in, by 6 Ca a (0.4 ell at Ca 0.08), which no
+// (a/ell, Ca) of the first law mimics (alike as Ca goes to 0).
+std::vector<double> family(double a, double ca, int law = 0) {
   const double b = std::min(a, 0.9) * (1.0 - 0.8 * ca);
-  return shape(b, a * a * a / (b * b), 3.0 * ca * a);
+  std::vector<double> s = shape(b, a * a * a / (b * b), 3.0 * ca * a);
+  for (int k = 0; law && k < kProfileSamples; ++k)
+    s[kProfileSamples + k] +=
+        6.0 * ca * a * std::pow((1.0 - std::cos(pi * k / (kProfileSamples - 1))) / 2.0, 4);
+  return s;
 }
 
 // Length and apparent size of samples: the axial extent and the widest half-width.
@@ -53,7 +60,7 @@ MetricVector metrics_of(const std::vector<double>& s, double a, double ca) {
 }
 
 // A database.csv of the family with its profile columns.
-DatabaseModel database() {
+DatabaseModel database(int law = 0) {
   const fs::path p =
       fs::temp_directory_path() / ("contour_db" + std::to_string(::getpid()) + ".csv");
   {
@@ -66,7 +73,7 @@ DatabaseModel database() {
     for (int i = 0; i <= 10; ++i)
       for (double ca : {0.005, 0.01, 0.02, 0.03, 0.04, 0.05, 0.06, 0.08, 0.1}) {
         const double a = 0.7 + 0.05 * i;
-        const std::vector<double> s = family(a, ca);
+        const std::vector<double> s = family(a, ca, law);
         const MetricVector m = metrics_of(s, a, ca);
         out << a << ',' << ca << ",steady,1," << m[kLength] << ',' << m[kAxialLength] << ','
             << m[kApparentSize] << ',' << m[kVelocityRatio];
@@ -187,4 +194,43 @@ TEST(Contour, IntervalsCoverTheTruthAndAreNarrowerThanTheLengthsAlone) {
   EXPECT_GE(double(in2) / answered, 0.88);
   ASSERT_GE(widths, n / 2);
   EXPECT_LT(width_contour, 0.5 * width_lengths);
+}
+
+TEST(Contour, TheLawThatMadeTheShapeFitsBetterWhereTheLawsDiffer) {
+  // Two databases of two laws; contours (20 points of a pixel) of capsules made by each: at
+  // Ca >= 0.05 the rears differ by several pixels, and a law named with a strong evidence
+  // ratio must be the one that made the shape; at Ca 0.006 they differ by a fraction of a
+  // pixel and infer must say that the measurements do not tell the laws apart.
+  DatabaseModel first = database(0), second = database(1);
+  const std::vector<ForwardModel*> models = {&first, &second};
+  const std::vector<std::string> laws = {"first", "second"};
+  Deviates d;
+  int right = 0, strong = 0, undecided = 0;
+  const int n = 8;
+  for (int k = 0; k < n; ++k) {
+    const int law = k % 2;
+    const double a = 0.75 + 0.35 * d.uniform(), ca = 0.05 + 0.04 * d.uniform();
+    Contour c = sample_contour(profile_curve(family(a, ca, law)), 20, d.uniform());
+    for (std::size_t j = 0; j < c.size(); ++j)
+      c.y[j] += 0.02 * d.normal(), c.z[j] += 0.02 * d.normal();
+    c.error = 0.02;
+    InferInput in;
+    in.contour = c;
+    const LawComparison lc = compare_laws(models, laws, in);
+    ASSERT_GE(lc.best, 0) << lc.verdict;
+
+    strong += lc.distinguishable;
+    right += lc.distinguishable && lc.best == law;
+    Contour small = sample_contour(profile_curve(family(a, 0.006, law)), 20, d.uniform());
+    small.error = 0.02;
+    in.contour = small;
+    undecided += !compare_laws(models, laws, in).distinguishable;
+  }
+  std::printf("Ca >= 0.05: %d of %d named the right law (%d named one); Ca 0.006: %d undecided\n",
+              right, n, strong, undecided);
+  // Measured: 6 of 8 named, all rightly (the other two below the strong threshold: infer says
+  // undecided, not wrong); 8 of 8 undecided at Ca 0.006.
+  EXPECT_EQ(right, strong);  // never the wrong one
+  EXPECT_GE(right, n / 2);
+  EXPECT_GE(undecided, n * 3 / 4);
 }
