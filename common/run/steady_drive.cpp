@@ -306,6 +306,19 @@ DriverResult solve_from_time_stepping(Dynamics& m, const Integration& how,
   return t;
 }
 
+// A state with the model's initial volume: y scaled about the origin (the capsule frame's
+// centroid; both models' states are node positions). A shape interpolated from a coarser mesh
+// is off in volume by the interpolation's error (1.25 % from level 2 to 3 at a/ell 0.7, Ca
+// 0.005); time stepping conserves the volume it starts with, so its steady state would keep it.
+std::vector<double> with_initial_volume(Dynamics& m, std::vector<double> y) {
+  const std::optional<SampleValues> v = m.sample(y.data());
+  const std::optional<SampleValues> v0 = m.sample(m.initial_state().data());
+  if (!v || !v0 || !(v->volume > 0) || !(v0->volume > 0)) return y;
+  const double s = std::cbrt(v0->volume / v->volume);
+  for (double& x : y) x *= s;
+  return y;
+}
+
 // After a solve from a coarser mesh's shape that wandered without a new lowest residual (G
 // kinks at the scale of the steps: the 3D tension-field membrane in the square pore at level
 // 3): time stepping from its lowest iterate to the run's own criterion. A second solve from
@@ -315,7 +328,7 @@ DriverResult time_step_from_best(Dynamics& m, const Integration& how, const RunC
   if (control.progress)
     control.progress("steady: the solve wandered (" + report.solve.note +
                      "); time stepping from its lowest iterate to the run's criterion");
-  StartingAt at(m, report.solve.state);
+  StartingAt at(m, with_initial_volume(m, report.solve.state));
   DriverResult t = drive(at, how, control, scene_to_json(s));
   t.note = "steady solve: " + report.solve.note + " from " + control.first_guess_name +
            "; the outcome is time stepping's from its lowest iterate" +
@@ -381,8 +394,8 @@ DriverResult drive_scene(Dynamics& m, const Integration& how, const RunControl& 
                      (from_best    ? " from the solve's best iterate"
                       : from_guess ? " from the first guess"
                                    : ""));
-  const std::vector<double> start = from_best    ? report->solve.state
-                                    : from_guess ? control.first_guess
+  const std::vector<double> start = from_best    ? with_initial_volume(m, report->solve.state)
+                                    : from_guess ? with_initial_volume(m, control.first_guess)
                                                  : std::vector<double>{};
   return solve_from_time_stepping(m, how, control, s, how.t_end,
                                   before + (from_best    ? "time stepping from its best iterate: "

@@ -273,3 +273,47 @@ TEST(SteadyFallback, ASolveStopsAtTheFirstRiseFromANearlySteadyIterate) {
       EXPECT_LT(last_step, 12) << "tolerance " << tol;  // threefold by step 8
   }
 }
+
+namespace {
+
+// The relaxation toy from (1, 2, 3) to itself, with a "volume" y0 y1 y2 / 6 (1 at the start).
+class Sized final : public Toy {
+ public:
+  std::vector<double> initial_state() const override { return {1.0, 2.0, 3.0}; }
+  bool rhs(const double* y, double* ydot) override {
+    ++rhs_;
+    for (int i = 0; i < 3; ++i) ydot[i] = 1.0 + i - y[i];
+    return true;
+  }
+  bool jacobian(const double*, double* jac) override {
+    for (int k = 0; k < 9; ++k) jac[k] = k % 4 == 0 ? -1.0 : 0.0;
+    return true;
+  }
+  std::optional<common::SampleValues> sample(const double* y) override {
+    return common::SampleValues{1.0, y[0] * y[1] * y[2] / 6.0, y[0], y[0], 0.0, 0.0};
+  }
+  double normal_velocity(const double*, const double* ydot) override {
+    return std::max({std::abs(ydot[0]), std::abs(ydot[1]), std::abs(ydot[2])});
+  }
+};
+
+}  // namespace
+
+// A coarser mesh's shape is off in volume by its interpolation; time stepping conserves the
+// volume it starts with, so the fallback starts from the guess scaled to the initial volume.
+TEST(SteadyFallback, TimeSteppingStartsWithTheInitialVolume) {
+  Sized m;
+  common::Integration how;
+  how.t_end = 40.0;
+  common::RunControl c;
+  c.first_guess = {2.0, 4.0, 6.0};  // volume 8
+  c.first_guess_name = "a coarser mesh's steady shape";
+  c.first_guess_is_flow_state = true;
+  common::Scene s;
+  s.steady_solve = true;
+  std::optional<common::SteadySolveReport> report;
+  const common::DriverResult d = common::drive_scene(m, how, c, s, nullptr, report);
+  ASSERT_FALSE(d.history.volume.empty());
+  EXPECT_NEAR(d.history.volume.front(), 1.0, 1e-12);
+  EXPECT_NEAR(d.history.length.front(), 1.0, 1e-12);  // (2, 4, 6) halved
+}
