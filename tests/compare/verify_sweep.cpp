@@ -80,13 +80,18 @@ TEST(Sweep, RowStopsAboveItsFirstCaWithoutSteadyShape) {
   EXPECT_FALSE(fs::exists(out / "cases" / "a1.1_ca0.15" / "run.log"));
   const std::vector<std::string> db = lines_of(out / "database.csv");
   ASSERT_EQ(db.size(), 3u);
-  // The header ends with the drift, the stationary flag and the version; the steady row is
-  // stationary, the deforming one is not.
-  EXPECT_NE(db[0].find(",metric_drift,stationary,version"), std::string::npos) << db[0];
-  auto stationary = [](const std::string& row) {
-    const std::size_t v = row.rfind(',');
-    return row.substr(row.rfind(',', v - 1) + 1, v - row.rfind(',', v - 1) - 1);
+  // The header has the drift, the stationary flag and the version (then the profile columns);
+  // the steady row is stationary, the deforming one is not.
+  EXPECT_NE(db[0].find(",metric_drift,stationary,version,profile_y_0,"), std::string::npos)
+      << db[0];
+  auto field = [](const std::string& row, std::size_t k) {
+    std::size_t from = 0;
+    for (std::size_t i = 0; i < k; ++i) from = row.find(',', from) + 1;
+    return row.substr(from, row.find(',', from) - from);
   };
+  std::size_t column = 0;
+  while (field(db[0], column) != "stationary") ++column;
+  auto stationary = [&](const std::string& row) { return field(row, column); };
   EXPECT_EQ(stationary(db[1]), "1");
   EXPECT_EQ(stationary(db[2]), "0");
 
