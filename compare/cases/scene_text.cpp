@@ -180,16 +180,17 @@ std::optional<common::Scene> folder_scene(const fs::path& dir) {
   return s;
 }
 
-std::string out_problem(const std::filesystem::path& out, const OutKind* kind) {
+std::string out_problem(const std::filesystem::path& out, const OutKind* kind,
+                        const std::string& flag) {
   std::error_code ec;
   if (fs::is_symlink(out, ec) && !fs::exists(out, ec))
-    return "--out: " + out.string() +
+    return flag + ": " + out.string() +
            " is not allowed; allowed: a folder (it is a symbolic "
            "link to " +
            fs::read_symlink(out, ec).string() + ", which does not exist)";
   const std::string why = common::check_output_dir(out);
   if (!why.empty())
-    return "--out: " + out.string() + " is not allowed; allowed: a writable folder (" + why + ")";
+    return flag + ": " + out.string() + " is not allowed; allowed: a writable folder (" + why + ")";
   if (!kind || !fs::is_directory(out, ec)) return "";
   for (const std::string& m : kind->markers)
     if (fs::exists(out / m, ec)) return "";
@@ -204,7 +205,7 @@ std::string out_problem(const std::filesystem::path& out, const OutKind* kind) {
   std::string list;
   for (std::size_t i = 0; i < foreign.size() && i < 3; ++i) list += (i ? ", " : "") + foreign[i];
   if (foreign.size() > 3) list += ", ... (" + std::to_string(foreign.size()) + " entries)";
-  return "--out: " + out.string() + " is not allowed; allowed: a new or empty folder, or " +
+  return flag + ": " + out.string() + " is not allowed; allowed: a new or empty folder, or " +
          kind->what + " (it holds " + list + " and no " + kind->markers.front() + ")";
 }
 

@@ -74,7 +74,9 @@ struct OutKind {
 /// is refused when it is not writable, or when it holds anything and is not of the command's
 /// kind (`kind`; none: any folder), so that nothing a user made is mixed with or replaced by
 /// a command's files.
-std::string out_problem(const std::filesystem::path& out, const OutKind* kind = nullptr);
+/// `flag` names the option in the message.
+std::string out_problem(const std::filesystem::path& out, const OutKind* kind = nullptr,
+                        const std::string& flag = "--out");
 /// The first parameter that changes a result (every scene field but threads, out, quiet)
 /// in which `found` differs from `wanted`, as "--size-ratio 0.9, not 0.8"; empty if none.
 std::string scene_difference(const common::Scene& found, const common::Scene& wanted);

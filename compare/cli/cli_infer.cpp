@@ -135,9 +135,8 @@ class InferCommand final : public Subcommand {
                            "--plot: with --pore circle is not allowed; allowed: --pore "
                            "square (the region drawn is the posterior over the database)");
       const std::string why = plot_.empty() ? "--plot: \"\" is not allowed; allowed: a folder name"
-                                            : out_problem(plot_, &kPlotKind);
-      if (!why.empty())
-        return input_error("infer", why.substr(0, 6) == "--out:" ? "--plot:" + why.substr(6) : why);
+                                            : out_problem(plot_, &kPlotKind, "--plot");
+      if (!why.empty()) return input_error("infer", why);
     }
     if (in.contour && (pore_ != "square" || !database->has_profiles()))
       return input_error("infer",

@@ -443,13 +443,12 @@ void fitted_contour(ForwardModel& model, const Contour& c, InferResult& res) {
 // (chi^2 within kOtherSolution of the best, RMS misfit at most 3) and lie apart from it go to
 // res.other_solutions. Where the measurements barely constrain the shape (no errors given to a
 // database's own row), one (L, a_app, v) can be met at two (a/ell, Ca).
-void other_solutions(const Fit& fit, double& a, double& ca, Eigen::VectorXd& r, InferResult& res) {
+// `starts`: those of the first search (Fit::search), the first already fitted.
+void other_solutions(const Fit& fit, std::vector<std::array<double, 3>> starts, double& a,
+                     double& ca, Eigen::VectorXd& r, InferResult& res) {
   constexpr double kOtherSolution = 11.8;  // chi^2 of 99.73 % for two parameters
   std::vector<std::array<double, 2>> found{{a, ca}};
   std::vector<Eigen::VectorXd> fits{r};
-  std::vector<std::array<double, 3>> starts;
-  double sa = a, sc = ca;
-  fit.search(sa, sc, &starts);
   // And the grid points that fit better than the first fit: an answer in a corner of the
   // charted domain (the last steady Ca of an a/ell) is one a fit may not reach from inside.
   for (const auto& p : fit.model.grid_points())
@@ -566,7 +565,8 @@ InferResult infer(ForwardModel& model, const InferInput& in, IntervalMethod meth
   }
 
   double a = NAN, ca = NAN;
-  const double best = fit.search(a, ca);
+  std::vector<std::array<double, 3>> starts;  // a fast model's: fits from several places
+  const double best = fit.search(a, ca, model.answers_fast() ? &starts : nullptr);
   if (!std::isfinite(best)) {
     res.status = "outside_database";
     res.message = "the model gives no steady shape anywhere in its search";
@@ -582,7 +582,7 @@ InferResult infer(ForwardModel& model, const InferInput& in, IntervalMethod meth
   Eigen::VectorXd r = *r0;
   fit.levenberg_marquardt(a, ca, r);
   if (budget_spent(model, res)) return res;
-  if (model.answers_fast()) other_solutions(fit, a, ca, r, res);
+  if (model.answers_fast()) other_solutions(fit, std::move(starts), a, ca, r, res);
   res.a = a, res.ca = ca, res.misfit = rms(r), res.chi2 = r.squaredNorm();
   if (const auto f = model.at(a, ca)) res.fitted = *f;
   res.velocity_ratio = res.fitted[kVelocityRatio];

@@ -22,6 +22,9 @@ class Toy : public common::Dynamics {
     return common::SampleValues{1.0, 1.0, y[0], y[0], 0.0, 0.0};
   }
   long rhs_evaluations() const override { return rhs_; }
+  double normal_velocity(const double*, const double* ydot) override {
+    return std::max({std::abs(ydot[0]), std::abs(ydot[1]), std::abs(ydot[2])});
+  }
 
  protected:
   long rhs_ = 0;
@@ -38,9 +41,6 @@ class Relaxation final : public Toy {
   bool jacobian(const double*, double* jac) override {
     for (int k = 0; k < 9; ++k) jac[k] = k % 4 == 0 ? -1.0 : 0.0;  // column-major -I
     return true;
-  }
-  double normal_velocity(const double*, const double* ydot) override {
-    return std::max({std::abs(ydot[0]), std::abs(ydot[1]), std::abs(ydot[2])});
   }
 };
 
@@ -199,9 +199,6 @@ class Cusp final : public Toy {
       jac[4 * i] = -1.0 / (3.0 * std::pow(std::max(std::abs(y[i] - 1.0 - i), 1e-12), 2.0 / 3.0));
     return true;
   }
-  double normal_velocity(const double*, const double* ydot) override {
-    return std::max({std::abs(ydot[0]), std::abs(ydot[1]), std::abs(ydot[2])});
-  }
   bool steady_drift(const double*, double* drift) override {
     std::fill_n(drift, 3, 0.0);
     return true;
@@ -291,9 +288,6 @@ class Sized final : public Toy {
   }
   std::optional<common::SampleValues> sample(const double* y) override {
     return common::SampleValues{1.0, y[0] * y[1] * y[2] / 6.0, y[0], y[0], 0.0, 0.0};
-  }
-  double normal_velocity(const double*, const double* ydot) override {
-    return std::max({std::abs(ydot[0]), std::abs(ydot[1]), std::abs(ydot[2])});
   }
 };
 
