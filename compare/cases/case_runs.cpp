@@ -43,17 +43,21 @@ class CaseLock {
 
 // The folder's run: partial/ of an interrupted attempt is removed first (under the lock, so
 // never another live run's), so the run needs no --overwrite.
-Attempt run_in(const std::string& program, const fs::path& dir, double cpu_limit = 0) {
+Attempt run_in(const std::string& program, const fs::path& dir, double cpu_limit = 0,
+               const fs::path& first_guess = {}) {
   const CaseLock lock(dir);
   if (!lock.acquired()) return Attempt::Busy;
   if (has_summary(dir)) return Attempt::Finished;  // finished meanwhile
   fs::remove_all(dir / "partial");
   const std::string limit =
       cpu_limit > 0 ? "prlimit --cpu=" + std::to_string(std::lround(cpu_limit)) + " " : "";
-  const std::string cmd = limit + shell_quoted(program) + " run --quiet --case " +
-                          shell_quoted((dir / "input.toml").string()) + " --out " +
-                          shell_quoted((dir / "partial").string()) + " > " +
-                          shell_quoted((dir / "run.log").string()) + " 2>&1";
+  const std::string cmd =
+      limit + shell_quoted(program) + " run --quiet --case " +
+      shell_quoted((dir / "input.toml").string()) + " --out " +
+      shell_quoted((dir / "partial").string()) +
+      (first_guess.empty() ? std::string()
+                           : " --first-guess " + shell_quoted(first_guess.string())) +
+      " > " + shell_quoted((dir / "run.log").string()) + " 2>&1";
   const int status = common::run_child(cmd);
   const bool ok = status == 0 && fs::exists(dir / "partial" / "summary.json");
   if (ok) {
@@ -71,7 +75,7 @@ bool run_case(const std::string& program, const CaseRun& c, bool quiet) {
   common::Scene s = c.scene;
   s.quiet = true, s.out.clear();
   std::ofstream(c.dir / "input.toml") << case_toml(s, "a case of a chart or sweep");
-  const Attempt a = run_in(program, c.dir, c.cpu_limit_seconds);
+  const Attempt a = run_in(program, c.dir, c.cpu_limit_seconds, c.first_guess);
   // One fprintf per line: stdio locks the stream, so lines from parallel cases stay whole.
   if (!quiet)
     std::fprintf(stderr, "%s: %s\n", c.label.c_str(),

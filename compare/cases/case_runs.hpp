@@ -21,9 +21,14 @@ struct CaseRun {
   /// CPU seconds (all threads) after which the run's process is stopped (0: none), whatever
   /// else shares the machine; the case then counts as failed and keeps run.log and partial/.
   double cpu_limit_seconds = 0;
+  /// A finished run folder whose steady shape the 3D steady solve starts from (`capsule run
+  /// --first-guess`); empty: the model's own first guess. Not part of the case: the steady
+  /// shape does not depend on where the solve starts.
+  std::filesystem::path first_guess = {};
 };
 
 /// Writes dir/input.toml and runs `program run --case input.toml --quiet --out partial`
+/// (with --first-guess when c has one)
 /// (output in dir/run.log); true when the run finished (exit 0 and summary.json) or when
 /// another process holds the case's lock (dir/.lock: it runs it; nothing is touched). Prints
 /// one progress line unless quiet.

@@ -54,6 +54,11 @@ class RunCommand final : public Subcommand {
                     "step (0: ten times the longest step so far, at least 120 s)")
         ->capture_default_str()
         ->type_name("SECONDS");
+    app->add_option("--first-guess", first_guess_,
+                    "3D --steady: start the solve from the steady shape of the finished run "
+                    "in this folder (same pore and a/ell, this level or the one below) instead "
+                    "of the model's own first guess (continuation in Ca)")
+        ->type_name("DIR");
     app->add_flag("--gmres-time-stepping", gmres_,
                   "3D: BDF Newton by GMRES on single-precision matrices (the route of level 4, "
                   "where the dense LU does not fit) also where the dense LU fits");
@@ -139,6 +144,7 @@ class RunCommand final : public Subcommand {
                          "--scene: entrance is not allowed with --model 3d; "
                          "allowed: pore, shear, extension");
     if (const auto e = resource_problem(s)) return input_error("run", e->message());
+    if (const std::string e = read_first_guess(s); !e.empty()) return input_error("run", e);
     if (app->count("--out") > 0 && raw_.out.empty())
       return input_error("run", "--out: an empty name is not allowed; allowed: a folder name");
     const fs::path out = s.out.empty() ? default_out("run", s) : fs::path(s.out);
@@ -180,6 +186,20 @@ class RunCommand final : public Subcommand {
     return "";
   }
 
+  // --first-guess into guess_; the reason it cannot serve s, or empty.
+  std::string read_first_guess(const common::Scene& s) {
+    if (app->count("--first-guess") == 0) return "";
+    if (s.model != common::ModelKind::ThreeD || !s.steady_solve)
+      return "--first-guess: is not allowed here; allowed: with --model 3d --steady";
+    std::string why;
+    guess_ = folder_first_guess(s, first_guess_, why);
+    if (!guess_.state.empty()) return "";
+    return "--first-guess: " + first_guess_ +
+           " is not allowed; allowed: the folder of a finished steady 3d run of the same pore "
+           "and a/ell at this level or the one below (" +
+           why + ")";
+  }
+
   int run_locked(const common::Scene& s, const std::string& reason, const fs::path& out,
                  const common::Checkpoint* from) {
     common::write_text_atomic(out / "case.toml",
@@ -193,7 +213,14 @@ class RunCommand final : public Subcommand {
     control.restart_steps = restart_steps_;
     control.krylov_time_stepping = gmres_;
     control.stall_seconds = stall_seconds_;
-    set_first_guess(s, control, from != nullptr);
+    if (!guess_.state.empty()) {
+      control.first_guess = guess_.state;
+      control.first_guess_name = guess_.name;
+      control.first_guess_is_flow_state = true;
+      if (!s.quiet) std::fprintf(stderr, "first guess: %s\n", guess_.name.c_str());
+    } else {
+      set_first_guess(s, control, from != nullptr);
+    }
     common::RunResult r = s.model == common::ModelKind::ThreeD ? threed::run(s, control, from)
                                                                : axisym::run(s, control, from);
     r.model_reason = reason;
@@ -233,7 +260,8 @@ class RunCommand final : public Subcommand {
   }
 
   RawScene raw_;
-  std::string case_file_, resume_;
+  std::string case_file_, resume_, first_guess_;
+  FirstGuess guess_;
   bool overwrite_ = false;
   int restart_steps_ = 0;
   double stall_seconds_ = 0.0;

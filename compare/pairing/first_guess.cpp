@@ -7,6 +7,7 @@
 #include <numbers>
 
 #include "axisym/run.hpp"
+#include "common/run/io.hpp"
 #include "threed/mesh.hpp"
 #include "threed/run.hpp"
 
@@ -114,6 +115,61 @@ FirstGuess coarse_first_guess(const common::Scene& s,
   std::snprintf(name, sizeof name,
                 "the verified steady shape of level %d (%.0f s) interpolated onto level %d", c.mesh,
                 r.wall_seconds, s.mesh);
+  g.name = name;
+  return g;
+}
+
+FirstGuess folder_first_guess(const common::Scene& s, const std::filesystem::path& dir,
+                              std::string& problem) {
+  FirstGuess g;
+  const std::filesystem::path h5 = dir / "result.h5";
+  if (!std::filesystem::exists(h5)) {
+    problem = h5.string() + " does not exist";
+    return g;
+  }
+  common::H5Contents c;
+  try {
+    c = common::read_h5(h5, {"shape/nodes"});
+  } catch (const std::exception& e) {
+    problem = "no final shape in it (" + std::string(e.what()) + ")";
+    return g;
+  }
+  auto text = [&](const char* k) {
+    const auto it = c.attrs.find(k);
+    const std::string* v = it == c.attrs.end() ? nullptr : std::get_if<std::string>(&it->second);
+    return v ? *v : std::string();
+  };
+  auto number = [&](const char* k) -> double {
+    const auto it = c.attrs.find(k);
+    if (it == c.attrs.end()) return NAN;
+    if (const double* d = std::get_if<double>(&it->second)) return *d;
+    if (const long* l = std::get_if<long>(&it->second)) return double(*l);
+    return NAN;
+  };
+  const int level = static_cast<int>(number("mesh_level"));
+  const std::string pore(common::name(s.pore));
+  if (text("model") != "3d" || text("outcome") != "steady" || text("pore") != pore ||
+      number("size_ratio") != s.size_ratio || (level != s.mesh && level != s.mesh - 1)) {
+    char why[200];
+    std::snprintf(why, sizeof why,
+                  "it holds a %s %s run in the %s pore, a/ell %g, level %d; a steady 3d run "
+                  "in the %s pore, a/ell %g, level %d or %d is needed",
+                  text("outcome").c_str(), text("model").c_str(), text("pore").c_str(),
+                  number("size_ratio"), level, pore.c_str(), s.size_ratio, s.mesh, s.mesh - 1);
+    problem = why;
+    return g;
+  }
+  const std::vector<double>& x = c.datasets.at("shape/nodes").data;
+  g.state = level == s.mesh ? x : refine_shape(level, s.mesh, s.size_ratio, x);
+  if (g.state.size() != 3 * static_cast<std::size_t>(threed::icosphere(s.mesh, 1.0).nodes())) {
+    problem = "its shape does not fit the mesh of level " + std::to_string(level);
+    g.state.clear();
+    return g;
+  }
+  char name[400];
+  std::snprintf(name, sizeof name, "the steady shape of %s (Ca %g, level %d)%s",
+                dir.string().c_str(), number("ca"), level,
+                level == s.mesh ? "" : " interpolated onto the mesh");
   g.name = name;
   return g;
 }

@@ -5,6 +5,7 @@
 // shape one level coarser interpolated onto the mesh (grid sequencing: the transient is
 // time-stepped where it is cheap, and at level 4 each Newton shift costs a dear LU).
 
+#include <filesystem>
 #include <functional>
 #include <string>
 #include <vector>
@@ -44,6 +45,13 @@ std::vector<double> refine_shape(int coarse, int fine, double a,
 /// Its progress lines, prefixed by the level, go to `progress` if given.
 FirstGuess coarse_first_guess(const common::Scene& s,
                               const std::function<void(const std::string&)>& progress = {});
+
+/// The steady shape of the finished 3D run in `dir` (the `shape` of its result.h5) as the
+/// first guess of s (continuation: a neighbouring Ca of a sweep's row). The run must be of
+/// the same pore and a/ell, steady, at level s.mesh (taken as it is) or s.mesh - 1 (refined).
+/// Empty state, and `problem` saying why, when dir cannot serve.
+FirstGuess folder_first_guess(const common::Scene& s, const std::filesystem::path& dir,
+                              std::string& problem);
 
 /// The first guess a `--steady` 3D run starts from, into c, as `capsule run` chooses it: up
 /// to level 3 in the circular pore the axisymmetric shape; in the square pore from level 3

@@ -332,6 +332,24 @@ bool write_slurm(const std::string& program, const std::vector<Case>& todo, cons
   return true;
 }
 
+// The finished steady case of c's row nearest to it in Ca whose final shape is at hand
+// (result.h5: a case committed without it, from an earlier session, does not serve), for a
+// 3D steady solve: it starts there instead of at the coarser level's steady shape, whose
+// solve is about half the cost of a level-3 case. Empty when there is none.
+fs::path continuation_guess(const common::Scene& base, const std::vector<Case>& cases,
+                            const Case& c) {
+  if (base.model != common::ModelKind::ThreeD || !base.steady_solve) return {};
+  fs::path best;
+  double gap = INFINITY;
+  for (const Case& o : cases) {
+    if (o.ratio != c.ratio || o.ca == c.ca || std::abs(o.ca - c.ca) >= gap) continue;
+    if (!fs::exists(o.dir / "result.h5") || read_summary(o.dir).value("outcome", "") != "steady")
+      continue;
+    best = fs::absolute(o.dir), gap = std::abs(o.ca - c.ca);
+  }
+  return best;
+}
+
 // database.csv, status.csv and README.md from the case folders, and the counts printed.
 void report(const common::Scene& base, const fs::path& out, const std::vector<double>& ratios,
             const std::vector<double>& cas, const std::vector<Case>& cases) {
@@ -427,16 +445,25 @@ bool sweep_command(const std::string& program, const SweepOptions& o, const fs::
     if (!write_slurm(program, todo, out, base.threads, o.slurm_options, o.submit)) return false;
   int failures = 0;
   if (!o.slurm && !o.collect_only) {
+    // One job per a/ell, its cases in rising Ca, so that each can start from its row's
+    // last steady shape (continuation_guess).
+    std::map<double, std::vector<Case>> rows;
+    for (const Case& c : todo) rows[c.ratio].push_back(c);
     std::vector<std::function<bool()>> jobs;
-    for (const Case& c : todo) {
-      char label[96];
-      std::snprintf(label, sizeof label, "sweep: a/ell = %g, Ca = %g", c.ratio, c.ca);
-      jobs.push_back([&program, &cases, c, base, label = std::string(label)] {
-        // Asked again as the case starts: a lower Ca of its row may have elongated meanwhile.
-        if (above_ca_max(row_limits(cases, c.ratio), c)) return true;
-        return run_case(program, {case_scene(base, c.ratio, c.ca), c.dir, label}, base.quiet);
+    for (const auto& [ratio, row] : rows)
+      jobs.push_back([&program, &cases, &base, row = row] {
+        bool ok = true;
+        for (const Case& c : row) {
+          // Asked as each case starts: a lower Ca of its row may have elongated meanwhile.
+          if (common::interrupt_signal() || above_ca_max(row_limits(cases, c.ratio), c)) break;
+          char label[96];
+          std::snprintf(label, sizeof label, "sweep: a/ell = %g, Ca = %g", c.ratio, c.ca);
+          CaseRun run{case_scene(base, c.ratio, c.ca), c.dir, label};
+          run.first_guess = continuation_guess(base, cases, c);
+          ok = run_case(program, run, base.quiet) && ok;
+        }
+        return ok;
       });
-    }
     // A signal stops the cases (their process groups get SIGTERM) and no new one starts;
     // the sweep itself survives it to say so (compare/cli/program.cpp) and exit 130 or 143.
     const common::InterruptPolling polling;
