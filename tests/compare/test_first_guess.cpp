@@ -1,8 +1,14 @@
-// The grid-sequencing first guess of the 3D steady solve (compare/first_guess.hpp): a shape
-// of one capsule mesh level interpolated onto the next.
+// The first guesses of the 3D steady solve (compare/first_guess.hpp): a shape of one capsule
+// mesh level interpolated onto the next, and a finished run's steady shape.
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
+#include <filesystem>
+#include <tuple>
+
+#include "common/run/io.hpp"
 #include "compare/pairing/first_guess.hpp"
 #include "threed/mesh.hpp"
 
@@ -56,4 +62,55 @@ TEST(RefineShape, KeepsTheSharedNodesAndFollowsASmoothDeformation) {
   // times less per level, asymptotically).
   EXPECT_GT(worsts[0] / worsts[1], 5.0);
   EXPECT_LT(worsts[1], 1.5e-3 * a);
+}
+
+// A finished run's folder as the first guess (`capsule run --first-guess`): its final shape
+// at the same level is taken as it is, one level coarser refined; a run of another a/ell or
+// pore, not steady, or missing is refused with the reason.
+TEST(FolderFirstGuess, TakesTheSteadyShapeOfAMatchingRunAndRefusesOthers) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("capsule_fg_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const double a = 0.9;
+  Eigen::Matrix3d m;
+  m << 1.1, 0.0, 0.0, 0.0, 0.95, 0.0, 0.0, 0.0, 0.97;
+  auto write = [&](int level, const std::string& outcome, double ratio) {
+    const std::vector<double> x = stretched(level, a, m);
+    common::write_h5(dir / "result.h5",
+                     {{"model", std::string("3d")},
+                      {"pore", std::string("circle")},
+                      {"outcome", outcome},
+                      {"size_ratio", ratio},
+                      {"ca", 0.04},
+                      {"mesh_level", static_cast<long>(level)}},
+                     {{"shape/nodes", {x.size() / 3, 3}, x}});
+    return x;
+  };
+  common::Scene s;
+  s.model = common::ModelKind::ThreeD, s.pore = common::PoreKind::Circle;
+  s.size_ratio = a, s.mesh = 2, s.steady_solve = true;
+  std::string why;
+  const std::vector<double> same = write(2, "steady", a);
+  compare::FirstGuess g = compare::folder_first_guess(s, dir, why);
+  EXPECT_EQ(g.state, same);
+  EXPECT_NE(g.name.find("(Ca 0.04, level 2)"), std::string::npos) << g.name;
+
+  write(1, "steady", a);
+  g = compare::folder_first_guess(s, dir, why);
+  ASSERT_EQ(g.state.size(), 3u * threed::icosphere(2, a).nodes());
+  EXPECT_EQ(g.state, compare::refine_shape(1, 2, a, stretched(1, a, m)));
+
+  for (const auto& [level, outcome, ratio, reason] :
+       {std::tuple{2, "continuous_elongation", a, "continuous_elongation"},
+        std::tuple{2, "steady", 1.0, "a/ell 1,"}, std::tuple{3, "steady", a, "level 3"}}) {
+    write(level, outcome, ratio);
+    why.clear();
+    EXPECT_TRUE(compare::folder_first_guess(s, dir, why).state.empty()) << reason;
+    EXPECT_NE(why.find(reason), std::string::npos) << why;
+  }
+  why.clear();
+  EXPECT_TRUE(compare::folder_first_guess(s, dir / "nowhere", why).state.empty());
+  EXPECT_NE(why.find("does not exist"), std::string::npos) << why;
+  fs::remove_all(dir);
 }

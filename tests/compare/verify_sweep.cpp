@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -117,6 +118,49 @@ TEST(Sweep, RowStopsAboveItsFirstCaWithoutSteadyShape) {
     EXPECT_EQ(stationary(lines_of(out / "database.csv")[1]), drift < 3e-3 ? "1" : "0")
         << "drift " << drift;
   }
+  fs::remove_all(out);
+}
+
+nlohmann::json summary_of(const fs::path& dir) {
+  std::ifstream in(dir / "summary.json");
+  return nlohmann::json::parse(in, nullptr, false);
+}
+
+// A 3D steady row runs in rising Ca, each case from the row's nearest steady shape
+// (continuation): the second case names the first as its start and ends at the steady shape
+// the model's own first guess (the axisymmetric shape) reaches, to the run's shape tolerance.
+TEST(Sweep, RowContinuesFromItsLastSteadyShape) {
+  const fs::path out =
+      fs::temp_directory_path() / ("capsule_sweep_cont_" + std::to_string(::getpid()));
+  fs::remove_all(out);
+  const std::string scene =
+      " --quiet --model 3d --pore circle --membrane tension-field --mesh 2 --steady --threads 1";
+  ASSERT_EQ(
+      capsule("sweep" + scene + " --jobs 1 --size-ratios 0.9 --ca 0.05,0.04 --out " + out.string()),
+      0);
+  ASSERT_EQ(
+      capsule("run" + scene + " --size-ratio 0.9 --ca 0.05 --out " + (out / "direct").string()), 0);
+  const nlohmann::json first = summary_of(out / "cases" / "a0.9_ca0.04"),
+                       second = summary_of(out / "cases" / "a0.9_ca0.05"),
+                       direct = summary_of(out / "direct");
+  ASSERT_EQ(second.value("outcome", ""), "steady");
+  ASSERT_EQ(direct.value("outcome", ""), "steady");
+  EXPECT_NE(first["steady_solve"].value("first_guess", "").find("axisymmetric"), std::string::npos);
+  EXPECT_NE(second["steady_solve"].value("first_guess", "").find("a0.9_ca0.04 (Ca 0.04, level 2)"),
+            std::string::npos)
+      << second["steady_solve"].value("first_guess", "");
+  for (const char* m : {"length", "velocity", "extra_pressure_drop", "tau1_max"}) {
+    const double got = second["metrics"].value(m, 0.0), want = direct["metrics"].value(m, 1.0);
+    EXPECT_NEAR(got / want, 1.0, 2e-3) << m;
+  }
+  // A folder that cannot serve is refused before anything is written (exit 2).
+  EXPECT_EQ(capsule("run" + scene + " --size-ratio 1 --ca 0.05 --first-guess " +
+                    (out / "direct").string() + " --out " + (out / "refused").string()),
+            2);
+  EXPECT_EQ(capsule("run --quiet --ca 0.05 --first-guess " + (out / "direct").string() + " --out " +
+                    (out / "refused").string()),
+            2);
+  EXPECT_FALSE(fs::exists(out / "refused"));
   fs::remove_all(out);
 }
 
