@@ -24,6 +24,7 @@
 #include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <numeric>
 #include <optional>
 #include <sstream>
 
@@ -246,6 +247,39 @@ std::string today() {
   return buf;
 }
 
+// The provenance of the finished cases: their wall time, the versions that made them and
+// where their steady solves started (summary.json).
+void write_cost(std::ostream& r, const std::vector<Case>& cases, int threads) {
+  std::vector<double> walls;
+  std::map<std::string, int> versions, starts;
+  for (const Case& c : cases) {
+    const nlohmann::json s = read_summary(c.dir);
+    if (!s.is_object()) continue;
+    walls.push_back(s.value("wall_seconds", 0.0));
+    ++versions[s.value("version", "?")];
+    if (s.contains("steady_solve") && s["steady_solve"].is_object()) {
+      const std::string g = s["steady_solve"].value("first_guess", "");
+      ++starts[g.rfind("the steady shape of ", 0) == 0 ? "a neighbouring Ca of its row"
+               : g.empty()                             ? "none recorded"
+                                                       : g.substr(0, g.find(" ("))];
+    }
+  }
+  if (walls.empty()) return;
+  std::sort(walls.begin(), walls.end());
+  const double total = std::accumulate(walls.begin(), walls.end(), 0.0);
+  char line[200];
+  std::snprintf(line, sizeof line,
+                "\nCost: %zu finished cases, %.1f h of wall time in all on %d thread(s) each "
+                "(median %.0f s, longest %.0f s).\n",
+                walls.size(), total / 3600, threads, walls[walls.size() / 2], walls.back());
+  r << line << "\nMade by:\n\n";
+  auto cases_of = [](int n) { return std::to_string(n) + (n == 1 ? " case" : " cases"); };
+  for (const auto& [v, n] : versions) r << "- capsule " << v << ": " << cases_of(n) << "\n";
+  if (starts.empty()) return;
+  r << "\nSteady solves started from:\n\n";
+  for (const auto& [g, n] : starts) r << "- " << g << ": " << cases_of(n) << "\n";
+}
+
 void write_readme(const fs::path& out, const common::Scene& base, const std::vector<Case>& cases,
                   const std::map<CaseState, int>& counts, const std::vector<double>& ratios,
                   const std::vector<double>& cas) {
@@ -277,6 +311,7 @@ void write_readme(const fs::path& out, const common::Scene& base, const std::vec
     << " (front pole to rear pole; z from the centre of mass), for contour inference.\n"
     << "An empty field is a metric the run did not give. `status.csv` lists every case folder\n"
     << "and its state; above_ca_max: not run, a lower Ca of its a/ell elongated without end.\n";
+  write_cost(r, cases, base.threads);
 }
 
 bool write_slurm(const std::string& program, const std::vector<Case>& todo, const fs::path& out,
