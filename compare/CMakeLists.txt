@@ -30,7 +30,7 @@ target_link_libraries(capsule_camax PUBLIC capsule_pairing)
 add_library(capsule_sweep STATIC sweep/sweep.cpp sweep/database.cpp)
 target_link_libraries(capsule_sweep PUBLIC capsule_figures)
 
-add_library(capsule_inverse STATIC inverse/infer.cpp inverse/databases.cpp inverse/coverage.cpp
+add_library(capsule_inverse STATIC inverse/infer.cpp inverse/databases.cpp inverse/coverage.cpp inverse/synthetic.cpp inverse/law_study.cpp
   inverse/posterior.cpp inverse/contour.cpp inverse/laws.cpp)
 target_link_libraries(capsule_inverse PUBLIC capsule_sweep capsule_axisym capsule_figures)
 

@@ -78,10 +78,11 @@ OutKind study_kind(const std::string& name) {
                             : name == "convergence"  ? "convergence.json"
                             : name == "steady-check" ? "steady_check.csv"
                             : name == "coverage"     ? "coverage.csv"
+                            : name == "laws"         ? "laws.csv"
                                                      : "work_precision.csv";
   // work-precision, steady-check: a killed study is resumed in its folder, whose runs/ it has
   // begun.
-  if (name == "work-precision" || name == "steady-check" || name == "coverage")
+  if (name == "work-precision" || name == "steady-check" || name == "coverage" || name == "laws")
     return {"a study " + name + " folder", {table, "runs"}, {}};
   return {"a study " + name + " folder", {table}, {}};
 }

@@ -37,6 +37,7 @@ inline const OutKind kWorkPrecisionCache{
     "a work-precision cache", {"reference", "a0.9_ca0.01"}, {}};
 inline const OutKind kSteadyCheckCache{"a steady-check cache", {"l3_a0.6_ca0.002"}, {}};
 inline const OutKind kCoverageCache{"a coverage cache", {"coverage.json"}, {}};
+inline const OutKind kLawsCache{"a laws cache", {"laws.json"}, {}};
 /// A study's folder, known by the table the study NAME always writes.
 OutKind study_kind(const std::string& name);
 /// The --out folder of a command: the given one when the option was given (an empty name
