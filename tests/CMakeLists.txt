@@ -89,7 +89,7 @@ endforeach()
 
 # compare/: the comparison layer and the program.
 foreach(t test_case_file test_cli test_cli_contract test_plot_contract verify_camax verify_sweep
-    verify_reliability verify_steady_check verify_coverage
+    verify_reliability verify_steady_check verify_coverage verify_laws
     study_camax study_convergence study_failures)
   capsule_test(compare/${t}.cpp)
 endforeach()

@@ -9,6 +9,7 @@
 #include "compare/cli/cli.hpp"
 #include "compare/figures/gnuplot.hpp"
 #include "compare/inverse/coverage.hpp"
+#include "compare/inverse/law_study.hpp"
 #include "compare/studies/studies.hpp"
 
 namespace capsule::compare {
@@ -79,6 +80,21 @@ class ReportCommand final : public Subcommand {
             return coverage_section(
                 out, "capsule study coverage --cached --cache " + shown + " --out " + out.string());
           });
+    // The law table, redrawn from its cached runs in data/laws (the circular-pore databases of
+    // both laws with the tension-field membrane).
+    if (std::filesystem::exists(data_dir() / "laws" / "laws.json"))
+      sections.push_back([this, out] {
+        LawStudyRuns r;
+        for (const char* db : {"circle_pore_tension_field", "circle_pore_tension_field_skalak"})
+          r.databases.push_back(data_dir() / db / "database.csv");
+        r.cached_only = true;
+        if (!law_study(program_, r, data_dir() / "laws", out)) return std::string();
+        return law_section(out,
+                           "capsule study laws --cached --cache data/laws --database "
+                           "data/circle_pore_tension_field/database.csv --compare-laws "
+                           "data/circle_pore_tension_field_skalak/database.csv --out " +
+                               out.string());
+      });
     return exit_status(
         [&] { return report_command(program_, runs_, cache, steady, out, sections); });
   }

@@ -213,6 +213,25 @@ struct Fit {
     all << r, Eigen::Map<const Eigen::VectorXd>(c.data(), long(c.size()));
     return all;
   }
+  // sum of ln(sigma^2 / s^2) over the residuals at (a, Ca): sigma the residual's whole
+  // uncertainty, s the measurement's alone. It is what the Gaussian likelihood's normalisation
+  // adds to chi^2 in -2 ln L (up to a constant of the measurements): the model's own error
+  // widens the likelihood, and the evidence must charge for it, else a database that claims a
+  // larger error (a worse-known law) wins by it (posterior.hpp).
+  double log_det(double a, double ca, ForwardModel& m) const {
+    const MetricVector e = m.model_error(a, ca);
+    double sum = 0;
+    for (const int k : used) {
+      const Measured& y = in.metric[k];
+      const double s2 = y.error * y.error + std::pow(1e-6 * std::max(1.0, std::abs(y.value)), 2);
+      sum += std::log1p(e[k] * e[k] / s2);
+    }
+    if (in.contour) {
+      const double pe = m.profile_error(a, ca), c2 = std::pow(in.contour->error, 2) + 1e-12;
+      sum += double(in.contour->size()) * std::log1p(pe * pe / c2);
+    }
+    return sum;
+  }
   // What was fitted, for the messages.
   std::string measured() const {
     const std::string points =
@@ -371,12 +390,13 @@ GridPosterior posterior_intervals(const Fit& fit, const InferInput& in, InferRes
     return measured_v ? std::log(in.viscosity.value * in.mean_velocity.value / ca)
                       : std::log(in.viscosity.value * in.velocity.value / (ratio * ca));
   };
-  const PosteriorPoint f = [&](double a, double ln_ca) -> std::optional<std::array<double, 2>> {
+  const PosteriorPoint f = [&](double a, double ln_ca) -> std::optional<std::array<double, 3>> {
     const double ca = std::exp(ln_ca);
     const auto m = fit.model.at(a, ca);
     const auto r = m ? fit.residual(a, ca, fit.model) : std::nullopt;
     if (!r) return std::nullopt;
-    return std::array<double, 2>{r->squaredNorm(), ln_gs((*m)[kVelocityRatio], ca)};
+    return std::array<double, 3>{r->squaredNorm(), ln_gs((*m)[kVelocityRatio], ca),
+                                 fit.log_det(a, ca, fit.model)};
   };
   // The spread of ln G_s at a point: mu's, v_O's or V's, and the model's error of v_O / V.
   double s2 = modulus ? std::pow(in.viscosity.error / in.viscosity.value, 2) : 0.0;

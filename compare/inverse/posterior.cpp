@@ -16,7 +16,7 @@ constexpr int kCoarse = 41, kFine = 81;
 constexpr double kKeep = 40.0;
 
 struct Point {
-  double a, c, g, chi2;
+  double a, c, g, chi2, norm;
 };
 
 std::vector<Point> evaluate(const PosteriorPoint& f, const std::array<double, 4>& box, int n) {
@@ -25,7 +25,7 @@ std::vector<Point> evaluate(const PosteriorPoint& f, const std::array<double, 4>
     for (int j = 0; j < n; ++j) {
       const double a = box[0] + (box[1] - box[0]) * i / (n - 1);
       const double c = box[2] + (box[3] - box[2]) * j / (n - 1);
-      if (const auto v = f(a, c)) p.push_back({a, c, (*v)[1], (*v)[0]});
+      if (const auto v = f(a, c)) p.push_back({a, c, (*v)[1], (*v)[0], (*v)[2]});
     }
   return p;
 }
@@ -101,13 +101,14 @@ GridPosterior grid_posterior(const PosteriorPoint& f, const std::array<double, 4
     ma[p[k].a] += w[k], mc[p[k].c] += w[k];
   }
   const double fa = (fine[1] - fine[0]) / (n - 1), fc = (fine[3] - fine[2]) / (n - 1);
-  double mass = 0;
-  for (double v : w) mass += v;
   // The prior is flat over the charted domain: the part of the box where the model answers,
   // measured by the coarse grid.
   const double domain =
       (box[1] - box[0]) * (box[3] - box[2]) * double(coarse.size()) / double(kCoarse * kCoarse);
-  r.log_evidence = -0.5 * best + std::log(mass * fa * fc / domain);
+  double best_d = INFINITY, mass_d = 0;
+  for (const Point& q : p) best_d = std::min(best_d, q.chi2 + q.norm);
+  for (const Point& q : p) mass_d += std::exp(-0.5 * (q.chi2 + q.norm - best_d));
+  r.log_evidence = -0.5 * best_d + std::log(mass_d * fa * fc / domain);
   r.a = lattice_interval(ma, fa);
   r.ln_ca = lattice_interval(mc, fc);
   // ln G_s varies across a cell about as ln Ca does (G_s = mu V / Ca): the cell's own spread,

@@ -22,16 +22,21 @@ struct Interval {
   double lo1 = 0, hi1 = 0, lo2 = 0, hi2 = 0;
 };
 
-/// At (a, ln Ca): chi^2 of the weighted residuals, and ln G_s there without its own noise
-/// (mu, v_O or V as measured: its spread is `ln_gs_sigma`); nullopt outside the model.
-using PosteriorPoint = std::function<std::optional<std::array<double, 2>>(double a, double ln_ca)>;
+/// At (a, ln Ca): chi^2 of the weighted residuals; ln G_s there without its own noise (mu, v_O
+/// or V as measured: its spread is `ln_gs_sigma`); and the likelihood's normalisation, sum of
+/// ln(sigma^2 / s^2) over the residuals (sigma the whole uncertainty, s the measurement's
+/// alone), which charges a model for its own error; nullopt outside the model.
+using PosteriorPoint = std::function<std::optional<std::array<double, 3>>(double a, double ln_ca)>;
 
 struct GridPosterior {
   bool valid = false;  // the model answered somewhere
   Interval a, ln_ca, ln_gs;
   int points = 0;  // where the posterior was evaluated
-  /// ln of the evidence: the likelihood exp(-chi^2 / 2) averaged over the prior (flat in a/ell
-  /// and ln Ca over the charted domain), for comparing models (laws) on the same measurements.
+  /// ln of the evidence: the likelihood exp(-(chi^2 + normalisation) / 2) averaged over the
+  /// prior (flat in a/ell and ln Ca over the charted domain), for comparing models (laws) on
+  /// the same measurements. Without the normalisation a database that claims a larger error
+  /// would win by it. The intervals leave it out: within one database it only follows the
+  /// steps of the error estimate across grid lines, which 40 contour points would magnify.
   double log_evidence = NAN;
   /// The fine grid: a/ell, ln Ca and chi^2 above its minimum, for the figure of the region.
   std::vector<std::array<double, 3>> fine;

@@ -94,6 +94,18 @@ struct Deviates {
   double uniform() { return u(g); }
 };
 
+// `points` contour points of family(a, ca, law) from a random place along the edge, each
+// coordinate off by a pixel (0.02 ell), as infer's input.
+InferInput noisy_contour(double a, double ca, int law, int points, Deviates& d) {
+  Contour c = sample_contour(profile_curve(family(a, ca, law)), points, d.uniform());
+  for (std::size_t j = 0; j < c.size(); ++j)
+    c.y[j] += 0.02 * d.normal(), c.z[j] += 0.02 * d.normal();
+  c.error = 0.02;
+  InferInput in;
+  in.contour = c;
+  return in;
+}
+
 }  // namespace
 
 TEST(Contour, SamplesOfASphereAreOnIt) {
@@ -210,12 +222,7 @@ TEST(Contour, TheLawThatMadeTheShapeFitsBetterWhereTheLawsDiffer) {
   for (int k = 0; k < n; ++k) {
     const int law = k % 2;
     const double a = 0.75 + 0.35 * d.uniform(), ca = 0.05 + 0.04 * d.uniform();
-    Contour c = sample_contour(profile_curve(family(a, ca, law)), 20, d.uniform());
-    for (std::size_t j = 0; j < c.size(); ++j)
-      c.y[j] += 0.02 * d.normal(), c.z[j] += 0.02 * d.normal();
-    c.error = 0.02;
-    InferInput in;
-    in.contour = c;
+    InferInput in = noisy_contour(a, ca, law, 20, d);
     const LawComparison lc = compare_laws(models, laws, in);
     ASSERT_GE(lc.best, 0) << lc.verdict;
 
@@ -233,4 +240,56 @@ TEST(Contour, TheLawThatMadeTheShapeFitsBetterWhereTheLawsDiffer) {
   EXPECT_EQ(right, strong);  // never the wrong one
   EXPECT_GE(right, n / 2);
   EXPECT_GE(undecided, n * 3 / 4);
+}
+
+namespace {
+
+// The same model claiming a larger error of its own (a worse-known law): every prediction
+// alike, the profile error widened by `extra` ell.
+class Widened final : public ForwardModel {
+ public:
+  Widened(ForwardModel& m, double extra) : m_(m), extra_(extra) {}
+  std::optional<MetricVector> at(double a, double ca) override { return m_.at(a, ca); }
+  MetricVector model_error(double a, double ca) const override { return m_.model_error(a, ca); }
+  std::optional<std::vector<double>> profile_at(double a, double ca) override {
+    return m_.profile_at(a, ca);
+  }
+  double profile_error(double a, double ca) const override {
+    return std::hypot(m_.profile_error(a, ca), extra_);
+  }
+  bool has_profiles() const override { return true; }
+  std::vector<std::array<double, 2>> grid_points() const override { return m_.grid_points(); }
+  std::array<double, 4> domain() const override { return m_.domain(); }
+  std::string name() const override { return "widened"; }
+  std::vector<std::array<double, 2>> search_points() const override { return m_.search_points(); }
+  int evaluations() const override { return m_.evaluations(); }
+  bool answers_fast() const override { return true; }
+
+ private:
+  ForwardModel& m_;
+  double extra_;
+};
+
+}  // namespace
+
+TEST(Contour, AModelThatClaimsALargerErrorDoesNotWinTheEvidenceByIt) {
+  // The evidence weighs the likelihood with its normalisation: a model whose own error widens
+  // it pays for that width. Without the charge, the widened twin fits every contour with a
+  // smaller chi^2 and is named with a strong evidence ratio (40 points: the normalisation is
+  // worth 40 ln(1 + e^2 / s^2) = 28 at e = s).
+  DatabaseModel first = database(0);
+  Widened twin(first, 0.02);
+  const std::vector<ForwardModel*> models = {&first, &twin};
+  const std::vector<std::string> laws = {"first", "widened"};
+  Deviates d;
+  int twin_named = 0, first_named = 0;
+  for (int k = 0; k < 6; ++k) {
+    const double a = 0.75 + 0.35 * d.uniform(), ca = 0.02 + 0.06 * d.uniform();
+    const LawComparison lc = compare_laws(models, laws, noisy_contour(a, ca, 0, 40, d));
+    ASSERT_GE(lc.best, 0) << lc.verdict;
+    twin_named += lc.distinguishable && lc.best == 1;
+    first_named += lc.distinguishable && lc.best == 0;
+  }
+  EXPECT_EQ(twin_named, 0);
+  EXPECT_GE(first_named, 5);
 }

@@ -151,9 +151,9 @@ TEST(Posterior, IntervalsOfAGaussianAreItsSigmas) {
   // and two standard deviations; ln G_s = -ln Ca + const with its own spread s adds in
   // quadrature.
   const double a0 = 0.9, c0 = std::log(0.03), sa = 0.01, sc = 0.15, rho = 0.6, s = 0.1;
-  const PosteriorPoint f = [&](double a, double c) -> std::optional<std::array<double, 2>> {
+  const PosteriorPoint f = [&](double a, double c) -> std::optional<std::array<double, 3>> {
     const double x = (a - a0) / sa, y = (c - c0) / sc;
-    return std::array<double, 2>{(x * x - 2 * rho * x * y + y * y) / (1 - rho * rho), -c};
+    return std::array<double, 3>{(x * x - 2 * rho * x * y + y * y) / (1 - rho * rho), -c, 0.0};
   };
   const GridPosterior g = grid_posterior(f, {0.7, 1.15, std::log(0.005), std::log(0.15)}, s);
   ASSERT_TRUE(g.valid);
