@@ -167,8 +167,10 @@ FirstGuess folder_first_guess(const common::Scene& s, const std::filesystem::pat
     return g;
   }
   char name[400];
+  // The folder's own name (a sweep's case, a/ell and Ca): no machine's path in summary.json.
+  const std::filesystem::path shown = (dir / ".").lexically_normal().parent_path().filename();
   std::snprintf(name, sizeof name, "the steady shape of %s (Ca %g, level %d)%s",
-                dir.string().c_str(), number("ca"), level,
+                shown.empty() ? dir.string().c_str() : shown.string().c_str(), number("ca"), level,
                 level == s.mesh ? "" : " interpolated onto the mesh");
   g.name = name;
   return g;
