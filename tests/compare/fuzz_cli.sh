@@ -57,6 +57,9 @@ for opt in --model --pore --scene --law --membrane --steady-criterion; do
 done
 expect2 run --quiet --size-ratio 1.1 --size-ratio 1.2 --out o
 expect2 run --quiet --stall-seconds -1 --out o
+expect2 run --quiet --first-guess "$scratch" --out o  # not 3D --steady
+expect2 run --quiet --model 3d --steady --first-guess "$scratch/missing" --out o
+expect2 run --quiet --model 3d --steady --first-guess "" --out o
 expect2 run --quiet --stall-seconds nan --out o
 expect2 run --quiet --steady --t-end 0.5 --out o
 expect2 run --quiet --steady --dt 0.01 --out o
@@ -162,6 +165,10 @@ expect2 infer $m --compare-laws "$scratch/missing.csv"
 expect2 infer $m --compare-laws "$scratch"
 expect2 infer $m --pore circle --compare-laws "$src/data/square_pore/database.csv"
 expect2 infer $m --pore circle --plot "$scratch/p"
+expect2 study laws --out "$scratch/laws"  # no --compare-laws
+expect2 study laws --compare-laws "$scratch/missing.csv" --out "$scratch/laws"
+expect2 study laws --compare-laws "" --out "$scratch/laws"
+expect2 study coverage --compare-laws "$src/data/square_pore/database.csv" --out "$scratch/laws"
 mkdir -p "$scratch/plot_foreign" && echo mine > "$scratch/plot_foreign/notes.txt"
 expect2 infer $m --plot "$scratch/plot_foreign"
 expect2 infer $m --channel-half-width 50
