@@ -259,9 +259,14 @@ void write_cost(std::ostream& r, const std::vector<Case>& cases, int threads) {
     ++versions[s.value("version", "?")];
     if (s.contains("steady_solve") && s["steady_solve"].is_object()) {
       const std::string g = s["steady_solve"].value("first_guess", "");
-      ++starts[g.rfind("the steady shape of ", 0) == 0 ? "a neighbouring Ca of its row"
-               : g.empty()                             ? "none recorded"
-                                                       : g.substr(0, g.find(" ("))];
+      // What the solve started from, also inside a fallback's "after ... from <start>".
+      auto has = [&](const char* k) { return g.find(k) != std::string::npos; };
+      ++starts[has("verified steady shape of level") ? "the coarser level's steady shape"
+               : has("the steady shape of ")         ? "a neighbouring Ca of its row"
+               : has("axisymmetric")                 ? "the axisymmetric steady shape"
+               : has("time-stepped state")           ? "a short time-stepped run"
+               : g.empty()                           ? "none recorded"
+                                                     : "other"];
     }
   }
   if (walls.empty()) return;
