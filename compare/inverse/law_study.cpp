@@ -140,10 +140,14 @@ bool law_study(const std::string& program, const LawStudyRuns& r, const fs::path
   rows << '\n';
   Tally tally;
   Draws noise(r.seed + 1);
-  fs::create_directories(cache);
-  common::write_text_atomic(cache / "laws.json",
-                            "{\"databases\": " + std::to_string(r.databases.size()) +
-                                ", \"seed\": " + std::to_string(r.seed) + "}\n");
+  // The cache's marker, written only when runs may be added (a --cached redraw writes nothing
+  // into it, as the coverage study's).
+  if (!r.cached_only) {
+    fs::create_directories(cache);
+    common::write_text_atomic(cache / "laws.json",
+                              "{\"databases\": " + std::to_string(r.databases.size()) +
+                                  ", \"seed\": " + std::to_string(r.seed) + "}\n");
+  }
   for (std::size_t k = 0; k < d.models.size(); ++k) {
     const std::vector<Point> points = random_points(*d.models[k], r.runs, r.seed + 7 * unsigned(k));
     const fs::path dir = cache / ("law" + std::to_string(k));
