@@ -52,8 +52,11 @@ TEST(SteadySolve, AxisymEqualsTheLongRun) {
     const common::Scene s = long_run_scene(t, i);
     const common::RunResult r = axisym::run(s);
     expect_verified(r);
-    EXPECT_NEAR(r.metrics.length / t.number("length", i), 1.0, 2e-4) << s.size_ratio;
-    EXPECT_NEAR(r.metrics.axial_length / t.number("axial_length", i), 1.0, 2e-4) << s.size_ratio;
+    // The long run is itself known only to its rerun spread: a compressed rear amplifies
+    // rounding (the spread, 0 where reruns match, is measured in the table).
+    const double tol = 2e-4 + t.number("rerun_spread", i);
+    EXPECT_NEAR(r.metrics.length / t.number("length", i), 1.0, tol) << s.size_ratio;
+    EXPECT_NEAR(r.metrics.axial_length / t.number("axial_length", i), 1.0, tol) << s.size_ratio;
     EXPECT_NEAR(r.velocity / t.number("velocity", i), 1.0, 2e-4) << s.size_ratio;
   }
 }
