@@ -165,6 +165,7 @@ bool coverage_study(const std::string& program, const CoverageRuns& c, const fs:
        "shear_modulus,shear_modulus_answer,shear_modulus_error,z_size_ratio,z_ca,"
        "z_shear_modulus,size_ratio_lo68,size_ratio_hi68,ca_lo68,ca_hi68,shear_modulus_lo68,"
        "shear_modulus_hi68\n";
+  std::string header = o.str(), contour_rows;  // coverage_contour_draws.csv: the same columns
   std::array<Tally, 3> tally;  // the posterior's intervals, linear propagation's, the contour's
   Draws noise(c.seed + 1), contour_noise(c.seed + 2);
   // The 68 % widths of ln G_s, (L, a_app) against the contour, on the same draws of runs with
@@ -185,11 +186,18 @@ bool coverage_study(const std::string& program, const CoverageRuns& c, const fs:
       const InferInput in = measure(t, noise, d > 0);
       const InferResult r = infer(db, in);
       o << draw_row(points[k], d, r, gs);
+      const bool contour = db.has_profiles() && !t.profile.empty();
+      // Draw 0 of the contour too: its points on the run's own profile, the interpolation's
+      // bias against the intervals it claims.
+      if (d == 0 && contour)
+        contour_rows +=
+            draw_row(points[k], d, infer(db, measure_contour(t, contour_noise, false)), gs);
       if (d == 0) continue;
       tally[0].add(r, truth);
       tally[1].add(infer(db, in, IntervalMethod::Linear), truth);
-      if (!db.has_profiles() || t.profile.empty()) continue;
+      if (!contour) continue;
       const InferResult rc = infer(db, measure_contour(t, contour_noise));
+      contour_rows += draw_row(points[k], d, rc, gs);
       tally[2].add(rc, truth);
       if (r.status == "ok" && rc.status == "ok" && t.parachute > assumed_error::kLength)
         width_lengths.push_back(width(r)), width_contour.push_back(width(rc));
@@ -198,6 +206,8 @@ bool coverage_study(const std::string& program, const CoverageRuns& c, const fs:
   if (db.has_profiles()) contour_widths(width_lengths, width_contour, out);
   fs::create_directories(out);
   common::write_text_atomic(out / "coverage.csv", o.str());
+  if (db.has_profiles())
+    common::write_text_atomic(out / "coverage_contour_draws.csv", header + contour_rows);
   summary(tally, db.has_profiles() ? 3 : 2, out);
   const bool plotted = render_figures(
       out, "coverage.gp", "# written by capsule study coverage; redraw with `gnuplot coverage.gp`",

@@ -89,15 +89,17 @@ Truth truth_of(const nlohmann::json& s, const fs::path& dir) {
 // A contour drawn from the truth's profile: kContourPoints points evenly along the edge, the
 // capsule anywhere within one ell of the image's origin, each coordinate off by a pixel (the
 // error infer assumes, assumed_error::kLength), with v_O and mu as in measure().
-InferInput measure_contour(const Truth& t, Draws& r) {
+InferInput measure_contour(const Truth& t, Draws& r, bool noise) {
   InferInput in;
-  Contour c = sample_contour(profile_curve(t.profile), kContourPoints, 2.0 * r.uniform() - 1.0);
+  auto z = [&] { return noise ? r.normal() : 0.0; };
+  Contour c = sample_contour(profile_curve(t.profile), kContourPoints,
+                             noise ? 2.0 * r.uniform() - 1.0 : 0.0);
   for (std::size_t j = 0; j < c.size(); ++j)
-    c.y[j] += assumed_error::kLength * r.normal(), c.z[j] += assumed_error::kLength * r.normal();
+    c.y[j] += assumed_error::kLength * z(), c.z[j] += assumed_error::kLength * z();
   c.error = assumed_error::kLength;
   in.contour = c;
   const double vo = t.velocity_ratio * kMeanVelocity;
-  in.velocity = {vo * (1.0 + assumed_error::kRelative * r.normal()), assumed_error::kRelative * vo};
+  in.velocity = {vo * (1.0 + assumed_error::kRelative * z()), assumed_error::kRelative * vo};
   in.viscosity = {kViscosity, 0.0};
   return in;
 }

@@ -59,9 +59,10 @@ Truth truth_of(const nlohmann::json& summary, const std::filesystem::path& dir);
 
 /// A contour drawn from the truth's profile: kContourPoints points evenly along the edge, the
 /// capsule anywhere within one ell of the image's origin, each coordinate off by a pixel (the
-/// error infer assumes, assumed_error::kLength), with v_O and mu as in measure().
+/// error infer assumes, assumed_error::kLength), with v_O and mu as in measure(). noise false:
+/// the truth's own edge at the origin with the same errors, drawing nothing from r.
 inline constexpr int kContourPoints = 40;
-InferInput measure_contour(const Truth& t, Draws& r);
+InferInput measure_contour(const Truth& t, Draws& r, bool noise = true);
 /// One synthetic measurement of t as an experimentalist would give it with no error options:
 /// L, a_app and v_O with infer's assumed errors, mu exact. noise false: the truth itself.
 InferInput measure(const Truth& t, Draws& r, bool noise);
