@@ -110,8 +110,8 @@ Nearest nearest(const ProfileCurve& c, double py, double pz, std::size_t hint) {
 }  // namespace
 
 std::vector<double> contour_residuals(const ProfileCurve& curve, const Contour& c,
-                                      double model_error, double* shift) {
-  const double sigma = std::sqrt(c.error * c.error + model_error * model_error);
+                                      const std::vector<double>& sample_error, double* shift,
+                                      double* norm) {
   const auto [cz0, cz1] = std::minmax_element(c.z.begin(), c.z.end());
   const auto [mz0, mz1] = std::minmax_element(curve.z.begin(), curve.z.end());
   // From the centres of the two axial extents, Gauss-Newton on the distances:
@@ -132,9 +132,26 @@ std::vector<double> contour_residuals(const ProfileCurve& curve, const Contour& 
     // 1e-7 ell: far below any edge an image gives (a pixel is about 0.02 ell).
     if (std::abs(step) < 1e-7) break;
   }
-  for (std::size_t j = 0; j < c.size(); ++j)
-    r[j] = nearest(curve, std::abs(c.y[j]), c.z[j] - z0, hint[j]).d / sigma;
+  const double c2 = c.error * c.error + 1e-12;
+  const double per_sample =
+      sample_error.size() > 1 ? double(sample_error.size() - 1) / double(curve.y.size() - 1) : 0.0;
+  double sum = 0;
+  for (std::size_t j = 0; j < c.size(); ++j) {
+    const Nearest q = nearest(curve, std::abs(c.y[j]), c.z[j] - z0, hint[j]);
+    double e2 = 0;
+    if (sample_error.size() == 1) e2 = sample_error[0] * sample_error[0];
+    if (sample_error.size() > 1) {
+      // The segment's middle, in profile samples.
+      const double u = (double(q.segment) + 0.5) * per_sample;
+      const std::size_t i = std::min(std::size_t(u), sample_error.size() - 2);
+      const double e = sample_error[i] + (u - double(i)) * (sample_error[i + 1] - sample_error[i]);
+      e2 = e * e;
+    }
+    r[j] = q.d / std::sqrt(c2 + e2);
+    sum += std::log1p(e2 / c2);
+  }
   if (shift) *shift = z0;
+  if (norm) *norm = sum;
   return r;
 }
 

@@ -44,9 +44,12 @@ struct ProfileCurve {
 ProfileCurve profile_curve(const std::vector<double>& samples, int refine = 4);
 
 /// The distances of the contour's points (|y|, z - z0) to the curve, each over
-/// sqrt(c.error^2 + model_error^2), with z0 fitted; z0 into *shift when given.
+/// sigma = sqrt(c.error^2 + e^2), e the model's error (per profile sample, sample_error, linear
+/// between samples at the point's nearest place; empty: none), with z0 fitted; z0 into *shift
+/// and the likelihood's normalisation, the sum of ln(sigma^2 / c.error^2), into *norm when given.
 std::vector<double> contour_residuals(const ProfileCurve& curve, const Contour& c,
-                                      double model_error, double* shift = nullptr);
+                                      const std::vector<double>& sample_error,
+                                      double* shift = nullptr, double* norm = nullptr);
 
 /// Points of the contour of a profile: n points evenly spaced along its arc (both poles
 /// included), shifted by z0 along the axis; for synthetic measurements and the figures.

@@ -96,11 +96,14 @@ std::optional<std::vector<double>> DatabaseModel::profile_at(double a, double ca
   return profiles_->at(a, ca);
 }
 
-double DatabaseModel::profile_error(double a, double ca) const {
-  if (!profiles_) return 0.0;
-  // A point's error as a distance: the larger of its y and z errors, the largest point.
-  const std::vector<double> e = profiles_->error_near(a, ca);
-  return *std::max_element(e.begin(), e.end());
+std::vector<double> DatabaseModel::profile_error(double a, double ca) const {
+  if (!profiles_) return {};
+  // A sample's error as a distance: the larger of its y and z errors.
+  const std::vector<double> e = profiles_->error_smooth(a, ca);
+  const std::size_t k = e.size() / 2;
+  std::vector<double> d(k);
+  for (std::size_t i = 0; i < k; ++i) d[i] = std::max(e[i], e[k + i]);
+  return d;
 }
 
 std::array<double, 4> DatabaseModel::domain() const {
@@ -195,9 +198,14 @@ struct Fit {
   std::vector<int> used;    // metric indices measured
   std::array<double, 4> d;  // the model's domain
 
-  // The weights are those at (wa, wca) when given: a difference quotient must not see the
-  // model error jump where a step crosses a grid line.
-  // With a contour, its points' residuals follow the metrics' (contour.hpp).
+  // The metrics' weights are those at (wa, wca) when given: a difference quotient must not see
+  // their model error jump where a step crosses a grid line.
+  // With a contour, its points' residuals follow the metrics' (contour.hpp), and one more
+  // element, the square root of their likelihood's normalisation (sum of ln(sigma^2 / s^2), s the
+  // measurement's error alone): -2 ln L is then the squared norm. Without it the fit is drawn
+  // to where the model's error is largest (next to an a/ell's last steady Ca, where the
+  // profile's leave-one-out error is several pixels): 40 points divided by a larger sigma fit
+  // better. Their model error is continuous in (a, Ca), so it stays at (a, Ca).
   std::optional<Eigen::VectorXd> residual(double a, double ca, ForwardModel& m,
                                           std::optional<std::array<double, 2>> w = {}) const {
     const std::optional<MetricVector> f = m.at(a, ca);
@@ -207,17 +215,24 @@ struct Fit {
     if (!in.contour) return r;
     const std::optional<std::vector<double>> p = m.profile_at(a, ca);
     if (!p) return std::nullopt;
+    double norm = 0;
     const std::vector<double> c =
-        contour_residuals(profile_curve(*p), *in.contour, m.profile_error(wa, wca));
-    Eigen::VectorXd all(r.size() + long(c.size()));
-    all << r, Eigen::Map<const Eigen::VectorXd>(c.data(), long(c.size()));
+        contour_residuals(profile_curve(*p), *in.contour, m.profile_error(a, ca), nullptr, &norm);
+    Eigen::VectorXd all(r.size() + long(c.size()) + 1);
+    all << r, Eigen::Map<const Eigen::VectorXd>(c.data(), long(c.size())), std::sqrt(norm);
     return all;
   }
-  // sum of ln(sigma^2 / s^2) over the residuals at (a, Ca): sigma the residual's whole
+  // The measurements' part of a residual vector: without the contour's normalisation.
+  Eigen::VectorXd measured_part(const Eigen::VectorXd& r) const {
+    return in.contour ? Eigen::VectorXd(r.head(r.size() - 1)) : r;
+  }
+  double misfit(const Eigen::VectorXd& r) const { return rms(measured_part(r)); }
+  // sum of ln(sigma^2 / s^2) over the metrics' residuals at (a, Ca): sigma the residual's whole
   // uncertainty, s the measurement's alone. It is what the Gaussian likelihood's normalisation
   // adds to chi^2 in -2 ln L (up to a constant of the measurements): the model's own error
   // widens the likelihood, and the evidence must charge for it, else a database that claims a
-  // larger error (a worse-known law) wins by it (posterior.hpp).
+  // larger error (a worse-known law) wins by it (posterior.hpp). The contour's is in the
+  // residual itself.
   double log_det(double a, double ca, ForwardModel& m) const {
     const MetricVector e = m.model_error(a, ca);
     double sum = 0;
@@ -225,10 +240,6 @@ struct Fit {
       const Measured& y = in.metric[k];
       const double s2 = y.error * y.error + std::pow(1e-6 * std::max(1.0, std::abs(y.value)), 2);
       sum += std::log1p(e[k] * e[k] / s2);
-    }
-    if (in.contour) {
-      const double pe = m.profile_error(a, ca), c2 = std::pow(in.contour->error, 2) + 1e-12;
-      sum += double(in.contour->size()) * std::log1p(pe * pe / c2);
     }
     return sum;
   }
@@ -319,7 +330,7 @@ struct Fit {
           // each evaluation of a solved model costs a second or more.
           // Or when the fit is a thousandth of a standard error from the measurements.
           moved =
-              (std::abs(an - a) > 1e-5 || std::abs(std::log(cn / ca)) > 1e-5) && rms(*rn) > 1e-3;
+              (std::abs(an - a) > 1e-5 || std::abs(std::log(cn / ca)) > 1e-5) && misfit(*rn) > 1e-3;
           a = an, ca = cn, r = *rn, lambda = std::max(1e-6, lambda / 4);
           if (!moved) break;
         } else {
@@ -452,7 +463,7 @@ void fitted_contour(ForwardModel& model, const Contour& c, InferResult& res) {
   res.fitted_profile = *p;
   Contour unit = c;
   unit.error = 1.0;  // the residuals are then the distances
-  const std::vector<double> d = contour_residuals(profile_curve(*p), unit, 0.0, &res.contour_shift);
+  const std::vector<double> d = contour_residuals(profile_curve(*p), unit, {}, &res.contour_shift);
   double s = 0;
   for (double v : d) s += v * v;
   res.contour_rms = std::sqrt(s / double(d.size()));
@@ -490,13 +501,14 @@ void other_solutions(const Fit& fit, std::vector<std::array<double, 3>> starts, 
     if (fits[k].squaredNorm() < fits[best].squaredNorm() - 0.01) best = k;
   a = found[best][0], ca = found[best][1], r = fits[best];
   for (std::size_t k = 0; k < fits.size(); ++k) {
-    if (k == best || fits[k].squaredNorm() > r.squaredNorm() + kOtherSolution || rms(fits[k]) > 3)
+    if (k == best || fits[k].squaredNorm() > r.squaredNorm() + kOtherSolution ||
+        fit.misfit(fits[k]) > 3)
       continue;
     bool apart = std::abs(found[k][0] - a) > 0.005 || std::abs(std::log(found[k][1] / ca)) > 0.05;
     for (const auto& o : res.other_solutions)
       apart = apart && (std::abs(found[k][0] - o[0]) > 0.005 ||
                         std::abs(std::log(found[k][1] / o[1])) > 0.05);
-    if (apart) res.other_solutions.push_back({found[k][0], found[k][1], rms(fits[k])});
+    if (apart) res.other_solutions.push_back({found[k][0], found[k][1], fit.misfit(fits[k])});
   }
 }
 
@@ -603,7 +615,7 @@ InferResult infer(ForwardModel& model, const InferInput& in, IntervalMethod meth
   fit.levenberg_marquardt(a, ca, r);
   if (budget_spent(model, res)) return res;
   if (model.answers_fast()) other_solutions(fit, std::move(starts), a, ca, r, res);
-  res.a = a, res.ca = ca, res.misfit = rms(r), res.chi2 = r.squaredNorm();
+  res.a = a, res.ca = ca, res.misfit = fit.misfit(r), res.chi2 = r.squaredNorm();
   if (const auto f = model.at(a, ca)) res.fitted = *f;
   res.velocity_ratio = res.fitted[kVelocityRatio];
   res.evaluations = model.evaluations();

@@ -46,8 +46,10 @@ class ForwardModel {
   virtual std::optional<std::vector<double>> profile_at(double /*a*/, double /*ca*/) {
     return std::nullopt;
   }
-  /// The model's own error of the profile near (a, ca), in ell (a distance).
-  virtual double profile_error(double /*a*/, double /*ca*/) const { return 0.0; }
+  /// The model's own error of each profile sample at (a, ca) (results.hpp profile_samples,
+  /// front pole first), in ell (a distance); empty for none. Continuous in (a, Ca): a contour's
+  /// likelihood counts it once per point.
+  virtual std::vector<double> profile_error(double /*a*/, double /*ca*/) const { return {}; }
   virtual bool has_profiles() const { return false; }
   /// The points where the model is data (a database's grid), for the fit's extra starts.
   virtual std::vector<std::array<double, 2>> grid_points() const { return {}; }
@@ -76,7 +78,7 @@ class DatabaseModel final : public ForwardModel {
   std::optional<MetricVector> at(double a, double ca) override;
   MetricVector model_error(double a, double ca) const override;
   std::optional<std::vector<double>> profile_at(double a, double ca) override;
-  double profile_error(double a, double ca) const override;
+  std::vector<double> profile_error(double a, double ca) const override;
   std::array<double, 4> domain() const override;
   std::string name() const override;
   std::vector<std::array<double, 2>> search_points() const override;
@@ -164,7 +166,7 @@ struct InferResult {
   std::array<double, 4> a_interval{NAN, NAN, NAN, NAN}, ca_interval{NAN, NAN, NAN, NAN},
       shear_modulus_interval{NAN, NAN, NAN, NAN};
   double misfit = NAN;  // RMS of the weighted residuals at the answer
-  double chi2 = NAN;    // their sum of squares
+  double chi2 = NAN;    // their sum of squares (with a contour's normalisation: -2 ln L)
   /// ln of the posterior's evidence over the model's domain (posterior.hpp; NaN without one).
   double log_evidence = NAN;
   /// With a contour: the fitted profile's samples (results.hpp profile_samples), the axial

@@ -35,8 +35,10 @@ struct GridPosterior {
   /// ln of the evidence: the likelihood exp(-(chi^2 + normalisation) / 2) averaged over the
   /// prior (flat in a/ell and ln Ca over the charted domain), for comparing models (laws) on
   /// the same measurements. Without the normalisation a database that claims a larger error
-  /// would win by it. The intervals leave it out: within one database it only follows the
-  /// steps of the error estimate across grid lines, which 40 contour points would magnify.
+  /// would win by it. The intervals leave the metrics' out (within one database it only
+  /// follows the steps of their error estimate across grid lines); a contour's is in chi^2
+  /// already (its error is continuous, and without it the posterior leans to where the model
+  /// is worst known).
   double log_evidence = NAN;
   /// The fine grid: a/ell, ln Ca and chi^2 above its minimum, for the figure of the region.
   std::vector<std::array<double, 3>> fine;

@@ -255,6 +255,28 @@ std::vector<double> GridTable::error_near(double a, double ca) const {
   return e;
 }
 
+std::vector<double> GridTable::error_smooth(double a, double ca) const {
+  // One row's error at ca, linear in ln Ca, held at the row's ends.
+  const auto along = [&](const Series& row, std::size_t k) {
+    const auto hi = std::lower_bound(row.ca.begin(), row.ca.end(), ca);
+    if (hi == row.ca.begin()) return row.loo.front()[k];
+    if (hi == row.ca.end()) return row.loo.back()[k];
+    const std::size_t i = std::size_t(hi - row.ca.begin());
+    const double t = std::log(ca / row.ca[i - 1]) / std::log(row.ca[i] / row.ca[i - 1]);
+    return row.loo[i - 1][k] + t * (row.loo[i][k] - row.loo[i - 1][k]);
+  };
+  auto hi = std::lower_bound(series_.begin(), series_.end(), a,
+                             [](const Series& r, double v) { return r.a < v; });
+  if (hi == series_.begin()) ++hi;
+  if (hi == series_.end()) --hi;
+  const Series &r0 = *(hi - 1), &r1 = *hi;
+  const double t = std::clamp((a - r0.a) / (r1.a - r0.a), 0.0, 1.0);
+  std::vector<double> e(largest_.size());
+  for (std::size_t k = 0; k < e.size(); ++k)
+    e[k] = 0.25 * ((1 - t) * along(r0, k) + t * along(r1, k));
+  return e;
+}
+
 std::vector<std::array<double, 2>> GridTable::nodes() const {
   std::vector<std::array<double, 2>> p;
   for (const Series& r : series_)

@@ -45,6 +45,11 @@ class GridTable {
   /// each column: measured at twice the grid spacing, and the interpolant's error falls as the
   /// spacing squared.
   std::vector<double> error_near(double a, double ca) const;
+  /// The same quarter of the leave-one-out errors, but continuous in (a, Ca): linear in ln Ca
+  /// between a row's grid points (its end values beyond them), then linear in a/ell between
+  /// the two rows about a. For a likelihood whose normalisation counts the error many times
+  /// (a contour's points): error_near's steps across grid lines would move its maximum.
+  std::vector<double> error_smooth(double a, double ca) const;
   /// The largest leave-one-out error of each column over the grid.
   const std::vector<double>& largest_error() const { return largest_; }
   /// a/ell and Ca ranges: {a_lo, a_hi, ca_lo, ca_hi}.

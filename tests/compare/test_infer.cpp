@@ -12,6 +12,7 @@
 
 #include "compare/inverse/infer.hpp"
 #include "compare/inverse/posterior.hpp"
+#include "compare/sweep/database.hpp"
 
 namespace fs = std::filesystem;
 using namespace capsule::compare;
@@ -133,6 +134,38 @@ TEST(Infer, InterpolationErrorOfAKinkedMetricIsNotZero) {
     return MetricVector{1 + a + 5 * std::max(0.0, ca - 0.035), a, 1 + a, 1.1};
   });
   EXPECT_GT(kinked.interpolation_error()[kLength], 1e-3);
+}
+
+TEST(GridTable, SmoothErrorIsContinuousWhereTheCellErrorSteps) {
+  // A kink in Ca at 0.035 gives leave-one-out errors on the grid points about it. The cell
+  // error (error_near) steps where (a, Ca) crosses a grid line; error_smooth, a blend of the
+  // same corner values, must not, and must stay within the cell error.
+  Database db;
+  for (int i = 0; i <= 6; ++i) {
+    DatabaseSeries s;
+    s.a = 0.7 + 0.05 * i;
+    for (double ca : {0.01, 0.02, 0.03, 0.04, 0.05, 0.06, 0.08}) {
+      s.ca.push_back(ca);
+      s.value["m"].push_back(s.a + 5 * std::max(0.0, ca - 0.035) * (1 + s.a));
+    }
+    db.series.push_back(s);
+  }
+  const GridTable t(db, {"m"});
+  double step_near = 0, step_smooth = 0, largest = 0;
+  for (double a : {0.72, 0.75, 0.81}) {
+    double near_before = t.error_near(a, 0.015)[0], smooth_before = t.error_smooth(a, 0.015)[0];
+    for (double ca = 0.015; ca < 0.07; ca += 1e-5) {
+      const double near = t.error_near(a, ca)[0], smooth = t.error_smooth(a, ca)[0];
+      EXPECT_LE(smooth, near + 1e-15) << a << ' ' << ca;
+      step_near = std::max(step_near, std::abs(near - near_before));
+      step_smooth = std::max(step_smooth, std::abs(smooth - smooth_before));
+      largest = std::max(largest, smooth);
+      near_before = near, smooth_before = smooth;
+    }
+  }
+  EXPECT_GT(largest, 1e-3);                // the kink is seen
+  EXPECT_GT(step_near, 0.1 * largest);     // the cell error steps
+  EXPECT_LT(step_smooth, 1e-2 * largest);  // the smooth one: a 1e-5 step of Ca moves it 1e-3
 }
 
 TEST(Infer, AnswerOnTheLastSteadyCaOfItsRows) {
