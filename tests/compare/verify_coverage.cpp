@@ -39,3 +39,31 @@ TEST(CoverageStudy, PosteriorIntervalsHoldTheTruthAsOftenAsTheyClaim) {
   }
   EXPECT_LT(linear_ca, 0.55);
 }
+
+TEST(CoverageStudy, ContourIntervalsHoldTheTruthOfRealRuns) {
+  // The circular-pore tension-field runs (data/coverage_circle_tension_field), their first 10
+  // of 30 (200 draws, about 100 s): the contour's intervals must hold the truth about as often
+  // as they claim. Before its likelihood kept its normalisation, noisy contours were drawn to
+  // the database's worst-known edge and held it 84 % (a/ell) and 76 % (Ca, G_s) of the time at
+  // 95 % over all 30 runs.
+  const fs::path out = capsule::testing::scratch_path("capsule_coverage_contour", "study");
+  const fs::path data = capsule::testing::data_dir();
+  ASSERT_EQ(
+      capsule_status("study coverage --cached --runs 10 --database " +
+                     (data / "circle_pore_tension_field" / "database.csv").string() + " --cache " +
+                     (data / "coverage_circle_tension_field").string() + " --out " + out.string()),
+      0);
+  const CsvTable t(out / "coverage_summary.csv");
+  int contour_rows = 0;
+  for (std::size_t i = 0; i < t.rows(); ++i) {
+    if (t.text("method", i) != "contour") continue;
+    ++contour_rows;
+    const std::string what = t.text("quantity", i);
+    EXPECT_GE(t.number("answered", i), 0.9 * t.number("draws", i)) << what;
+    EXPECT_GE(t.number("within_1_sigma", i), 0.56) << what;
+    EXPECT_LE(t.number("within_1_sigma", i), 0.80) << what;
+    EXPECT_GE(t.number("within_2_sigma", i), 0.86) << what;
+    EXPECT_LE(t.number("within_2_sigma", i), 0.99) << what;
+  }
+  EXPECT_EQ(contour_rows, 3);
+}
