@@ -178,16 +178,21 @@ std::vector<Statement> square_statements(const Database& sq, const Database& ci)
                   c ? exact_number(c->ca.back()).c_str() : "-");
     ca_max += b;
   }
-  char all_text[160];
+  // A database that charts no slug (a sweep still short of a/ell 1) bounds the statement
+  // from below only.
+  const bool slug = std::isfinite(first_slug);
+  char all_text[200];
   std::snprintf(all_text, sizeof all_text,
-                "parachute (L - L_a >= %g ell) at every charted Ca up to a/ell = %g; a slug at "
-                "some Ca from a/ell = %g",
-                kParachuteDepth, last_all, first_slug);
+                "parachute (L - L_a >= %g ell) at every charted Ca up to a/ell = %g; %s",
+                kParachuteDepth, last_all,
+                slug ? ("a slug at some Ca from a/ell = " + exact_number(first_slug)).c_str()
+                     : "no slug charted (its last a/ell)");
+  if (slug_from.empty()) slug_from = "no slug charted";
   return {
       {"4.3", "a/ell < 1: L first decreases with Ca (axial compression, Ca <= 0.02)",
        "Ca of the shortest L, per a/ell: " + compressed, std::nullopt},
       {"4.3", "parachute for all Ca when a/ell <= 0.95-0.97", all_text,
-       last_all >= 0.95 && first_slug <= 1.0},
+       slug ? std::optional<bool>(last_all >= 0.95 && first_slug <= 1.0) : std::nullopt},
       {"4.3", "a/ell >= 1: parachute only above a critical Ca_c", "per a/ell: " + slug_from,
        std::nullopt},
       {"4.3, fig. 12(c)", "a_app always underestimates a",

@@ -235,6 +235,37 @@ TEST(Databases, AreRefusedWithTheFileAndLineBeforeAnythingIsWritten) {
   fs::remove_all(dir);
 }
 
+// A sweep still short of a/ell 1 charts no slug: the paper's "parachute for all Ca when
+// a/ell <= 0.95-0.97" is bounded from below only, and must get no verdict (it said "no", with a
+// slug "from a/ell = inf"); the whole database still says where its slugs begin.
+TEST(CompareDatabases, AStatementThePartialDatabaseCannotDecideHasNoVerdict) {
+  const fs::path dir = scratch("partial");
+  std::ifstream in(kSquare);
+  std::ofstream part(dir / "database.csv");
+  std::string line;
+  std::getline(in, line);
+  part << line << '\n';
+  while (std::getline(in, line))
+    if (std::stod(line.substr(0, line.find(','))) <= 0.9) part << line << '\n';
+  part.close();
+  const auto parachute_line = [&](const fs::path& square) {
+    const fs::path out = dir / square.parent_path().filename();
+    EXPECT_EQ(capsule_status("compare --quiet --databases " + square.string() + "," +
+                             kCircle.string() + " --size-ratio 0.8 --out " + out.string()),
+              0);
+    const std::string md = slurp(out / "statements.md");
+    const std::size_t at = md.find("parachute for all Ca");
+    return at == std::string::npos ? std::string() : md.substr(at, md.find('\n', at) - at);
+  };
+  const std::string partial = parachute_line(dir / "database.csv");
+  EXPECT_NE(partial.find("no slug charted"), std::string::npos) << partial;
+  EXPECT_EQ(partial.substr(partial.size() - 5), "| - |") << partial;
+  const std::string whole = parachute_line(kSquare);
+  EXPECT_NE(whole.find("a slug at some Ca from a/ell = 0.95"), std::string::npos) << whole;
+  EXPECT_EQ(whole.substr(whole.size() - 6), "| no |") << whole;
+  fs::remove_all(dir);
+}
+
 // A case folder with a truncated summary.json made `sweep --collect` fail with nlohmann's
 // "cannot use value() with null", and the sweep could not resume; a case being run by a
 // second sweep was reported failed_or_interrupted.
